@@ -1,0 +1,1 @@
+//! Shared helpers for the cross-crate validation tests (nothing public yet).

@@ -91,6 +91,60 @@ impl InterfaceLaw for NoInterface {
     }
 }
 
+/// Film thickness tabulated at times t_k, linearly interpolated, held
+/// constant before the first and after the last point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TabulatedInterface {
+    times: Vec<f64>,
+    heights: Vec<f64>,
+}
+
+impl TabulatedInterface {
+    /// `points` are (t [s], h [m]) with strictly increasing finite t and h ≥ 0; at least one point.
+    pub fn new(points: &[(f64, f64)]) -> Result<Self> {
+        if points.is_empty() {
+            return Err(crate::Error::Inconsistent("tabulated interface needs at least one (t, h) point".into()));
+        }
+        for (k, &(t, h)) in points.iter().enumerate() {
+            if !t.is_finite() {
+                return Err(crate::Error::invalid("tabulated time [s]", t, "finite"));
+            }
+            check_non_negative("tabulated height [m]", h)?;
+            if k > 0 && t <= points[k - 1].0 {
+                return Err(crate::Error::invalid("tabulated time [s]", t, "strictly increasing"));
+            }
+        }
+        Ok(Self { times: points.iter().map(|p| p.0).collect(), heights: points.iter().map(|p| p.1).collect() })
+    }
+
+    fn segment(&self, t: f64) -> Option<usize> {
+        let n = self.times.len();
+        if n < 2 || t < self.times[0] || t >= self.times[n - 1] {
+            return None;
+        }
+        Some(self.times.partition_point(|&x| x <= t) - 1)
+    }
+}
+
+impl InterfaceLaw for TabulatedInterface {
+    fn height(&self, t: f64) -> f64 {
+        match self.segment(t) {
+            Some(k) => {
+                let w = (t - self.times[k]) / (self.times[k + 1] - self.times[k]);
+                self.heights[k] + w * (self.heights[k + 1] - self.heights[k])
+            }
+            None if t < self.times[0] => self.heights[0],
+            None => *self.heights.last().unwrap_or(&0.0),
+        }
+    }
+    fn velocity(&self, t: f64) -> f64 {
+        match self.segment(t) {
+            Some(k) => (self.heights[k + 1] - self.heights[k]) / (self.times[k + 1] - self.times[k]),
+            None => 0.0,
+        }
+    }
+}
+
 impl<F: Fn(f64) -> f64 + Send + Sync> InterfaceLaw for F {
     fn height(&self, t: f64) -> f64 {
         self(t).max(0.0)
@@ -110,5 +164,25 @@ mod tests {
         let c = |t: f64| 1e-7 - 2e-3 * t;
         assert!((c.velocity(1e-6) + 2e-3).abs() < 1e-9);
         assert!(ConstantEvaporation::new(-1.0, 0.0).is_err());
+    }
+
+    #[test]
+    fn tabulated_interpolates_and_validates() {
+        let t = TabulatedInterface::new(&[(0.0, 100e-9), (1e-6, 50e-9), (2e-6, 50e-9)]).unwrap();
+        assert!((t.height(0.5e-6) - 75e-9).abs() < 1e-21);
+        assert!((t.velocity(0.5e-6) + 0.05).abs() < 1e-15);
+        assert_eq!(t.height(-1.0), 100e-9);
+        assert_eq!(t.height(5e-6), 50e-9);
+        assert_eq!(t.velocity(1.5e-6), 0.0);
+        // agrees with the constant-rate law it tabulates
+        let c = ConstantEvaporation::paper();
+        let tab = TabulatedInterface::new(&[(0.0, c.height(0.0)), (15e-6, 0.0)]).unwrap();
+        for k in 0..15 {
+            let tt = k as f64 * 1e-6;
+            assert!((tab.height(tt) - c.height(tt)).abs() < 1e-21);
+        }
+        assert!(TabulatedInterface::new(&[(1.0, 1.0), (1.0, 2.0)]).is_err());
+        assert!(TabulatedInterface::new(&[(0.0, -1.0)]).is_err());
+        assert!(TabulatedInterface::new(&[]).is_err());
     }
 }

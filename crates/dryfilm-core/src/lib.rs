@@ -32,6 +32,6 @@ pub use force::{
     pair_key, Body, BodyForce, BodyOut, BruteForceQuery, Environment, Force, History, NeighbourQuery, PairForce,
     PairGeom, PairOut, SystemView, WallForce, WallGeom,
 };
-pub use interface::{ConstantEvaporation, InterfaceLaw, InterfaceState, NoInterface};
+pub use interface::{ConstantEvaporation, InterfaceLaw, InterfaceState, NoInterface, TabulatedInterface};
 pub use material::{Material, Solvent};
 pub use particles::{KinematicsMut, ParticleId, Particles};

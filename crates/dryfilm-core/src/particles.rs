@@ -231,6 +231,11 @@ impl Particles {
             .sum()
     }
 
+    /// Translational kinetic energy Σ ½mv² [J].
+    pub fn kinetic_energy_translational(&self) -> f64 {
+        (0..self.len()).map(|i| 0.5 * self.mass[i] * self.vel[i].length_squared()).sum()
+    }
+
     /// Total linear momentum Σ m v [kg m/s].
     pub fn momentum(&self) -> Vec3 {
         (0..self.len()).map(|i| self.mass[i] * self.vel[i]).fold(Vec3::ZERO, |a, b| a + b)

@@ -1,1 +1,43 @@
-//! dryfilm
+//! # dryfilm
+//!
+//! Simulate the drying of nanoparticle suspension films on a substrate:
+//! spheres in a thin liquid film under Hertz–Mindlin contact, Stokes drag and
+//! Brownian motion (and, with the force crates, capillary and DLVO forces),
+//! after Fujita & Yamaguchi, "Drying Simulation of Nanoparticle Suspension
+//! Film on Substrate".
+//!
+//! This facade re-exports the workspace's crates and adds the [`Scene`]
+//! builder, the [`Simulation`] loop with [`Observer`]s, and the random
+//! initial placement [`FilmPacking`].
+//!
+//! Units: SI `f64` everywhere; helpers such as [`units::nm`] read like the paper.
+#![warn(missing_docs)]
+
+pub mod forces;
+pub mod observe;
+pub mod placement;
+pub mod sim;
+
+pub use dryfilm_contact as contact;
+pub use dryfilm_core as core;
+pub use dryfilm_core::{units, Domain, Error, Material, Particles, Result, Solvent, Vec3};
+pub use dryfilm_grid as grid;
+pub use dryfilm_integrate as integrate;
+pub use observe::{Frame, Observer};
+pub use placement::FilmPacking;
+pub use sim::{RunSummary, Scene, Simulation, StepStats};
+
+/// Everything a scene script needs, in one import.
+pub mod prelude {
+    pub use crate::contact::{HertzMindlin, HertzMindlinWall};
+    pub use crate::core::units::*;
+    pub use crate::core::{
+        BodyForce, ConstantEvaporation, Domain, Error, Force, InterfaceLaw, Material, PairForce, Particles, Result,
+        Solvent, Vec3, WallForce,
+    };
+    pub use crate::forces::UniformForce;
+    pub use crate::integrate::{Baoab, ExplicitEuler, Gjf, Integrator, Langevin, Overdamped, SemiImplicitEuler};
+    pub use crate::observe::{Frame, Observer};
+    pub use crate::placement::FilmPacking;
+    pub use crate::sim::{Scene, Simulation};
+}

@@ -1,0 +1,154 @@
+//! Cross-crate behaviour of the simulation engine: determinism across thread
+//! counts, dt = 0, jammed starts, instability reports, observers.
+
+use dryfilm::prelude::*;
+use std::sync::{Arc, Mutex};
+
+fn settling_scene(n: usize, threads: usize, seed: u64) -> Simulation<HertzMindlin, HertzMindlinWall, UniformForce, (), Baoab> {
+    let domain = Domain::film(um(0.8), um(0.8)).unwrap();
+    let particles = FilmPacking::monodisperse(n, nm(25.0), nm(150.0)).seed(11).sweeps(50).place(&domain, &Material::silica()).unwrap();
+    Scene::new(particles, domain)
+        .pair(HertzMindlin::paper())
+        .wall(HertzMindlinWall::paper())
+        .body(UniformForce::Force(Vec3::new(0.0, 0.0, -0.5e-9)))
+        .integrator(Baoab::new(Langevin::paper()))
+        .dt(ns(0.01))
+        .seed(seed)
+        .threads(threads)
+        .build()
+        .unwrap()
+}
+
+/// Same scene and seed give bit-identical trajectories for 1 and 2 threads,
+/// through contacts, wall contacts, noise and Verlet rebuilds.
+#[test]
+fn bit_identical_for_one_and_two_threads() {
+    let mut a = settling_scene(200, 1, 5);
+    let mut b = settling_scene(200, 2, 5);
+    a.run_steps(6000).unwrap();
+    b.run_steps(6000).unwrap();
+    assert!(a.stats().contacts + a.stats().wall_contacts > 50, "scene must exercise contacts: {:?}", a.stats());
+    assert!(a.neighbour_rebuilds() > 1);
+    assert_eq!(a.particles().pos(), b.particles().pos());
+    assert_eq!(a.particles().vel(), b.particles().vel());
+    assert_eq!(a.particles().omega(), b.particles().omega());
+    // A different noise seed gives a different trajectory (the test can fail).
+    let mut c = settling_scene(200, 1, 6);
+    c.run_steps(100).unwrap();
+    let mut a2 = settling_scene(200, 1, 5);
+    a2.run_steps(100).unwrap();
+    assert_ne!(a2.particles().pos(), c.particles().pos());
+}
+
+/// dt = 0 leaves the state exactly unchanged and finite.
+#[test]
+fn zero_dt_leaves_state_unchanged() {
+    let domain = Domain::film(um(0.5), um(0.5)).unwrap();
+    let particles = FilmPacking::monodisperse(40, nm(25.0), nm(100.0)).seed(2).place(&domain, &Material::silica()).unwrap();
+    let before = particles.clone();
+    let mut sim = Scene::new(particles, domain)
+        .pair(HertzMindlin::paper())
+        .wall(HertzMindlinWall::paper())
+        .integrator(Baoab::new(Langevin::paper()))
+        .dt(0.0)
+        .build()
+        .unwrap();
+    sim.run_steps(10).unwrap();
+    assert_eq!(sim.particles().pos(), before.pos());
+    assert_eq!(sim.particles().vel(), before.vel());
+    assert_eq!(sim.time(), 0.0);
+}
+
+/// A jammed start (every neighbour overlapping by 5 % of a radius) relaxes
+/// without producing NaN, and the overlap falls.
+#[test]
+fn jammed_start_stays_finite() {
+    let r = nm(25.0);
+    let s = 1.9 * r; // centre spacing: overlap 0.1 r per neighbour pair
+    let domain = Domain::film(6.0 * s, 6.0 * s).unwrap();
+    let mut p = Particles::new();
+    for ix in 0..6 {
+        for iy in 0..6 {
+            for iz in 0..2 {
+                p.push_sphere(Vec3::new(ix as f64 * s, iy as f64 * s, 0.95 * r + iz as f64 * s), r, &Material::silica(), 0)
+                    .unwrap();
+            }
+        }
+    }
+    let mut sim = Scene::new(p, domain)
+        .pair(HertzMindlin::paper())
+        .wall(HertzMindlinWall::paper())
+        .integrator(Baoab::new(Langevin::paper()))
+        .dt(ns(0.001))
+        .max_overlap_ratio(0.5)
+        .build()
+        .unwrap();
+    let start = sim.stats().max_overlap_ratio;
+    assert!((start - 0.1).abs() < 1e-9, "initial overlap ratio {start}");
+    sim.run_steps(2000).unwrap();
+    for (x, v) in sim.particles().pos().iter().zip(sim.particles().vel()) {
+        assert!(x.is_finite() && v.is_finite());
+    }
+    assert!(sim.stats().max_overlap_ratio < start);
+}
+
+/// A far too large time step is caught: the run stops with an
+/// `Error::Unstable` naming step, particle and quantity, and observers that
+/// wrote frames keep them (they are finished on the error path).
+#[test]
+fn instability_is_reported_and_observers_are_finished() {
+    let r = nm(25.0);
+    let domain = Domain::film(nm(400.0), nm(400.0)).unwrap();
+    let mut p = Particles::new();
+    p.push_sphere(Vec3::new(nm(100.0), nm(100.0), r), r, &Material::silica(), 0).unwrap();
+    p.push_sphere(Vec3::new(nm(100.0) + 2.0 * r, nm(100.0), r), r, &Material::silica(), 0).unwrap();
+    let mut sim = Scene::new(p, domain)
+        .pair(HertzMindlin::paper())
+        .wall(HertzMindlinWall::paper())
+        .body(UniformForce::Force(Vec3::new(0.0, 0.0, -1e-8)))
+        .integrator(ExplicitEuler::new(Langevin::paper()))
+        .dt(ns(1.0))
+        .build()
+        .unwrap();
+    let log = Arc::new(Mutex::new((0usize, false)));
+    struct Log(Arc<Mutex<(usize, bool)>>);
+    impl Observer for Log {
+        fn observe(&mut self, _f: &Frame<'_>) -> Result<()> {
+            self.0.lock().unwrap().0 += 1;
+            Ok(())
+        }
+        fn finish(&mut self, _f: &Frame<'_>) -> Result<()> {
+            self.0.lock().unwrap().1 = true;
+            Ok(())
+        }
+    }
+    sim.observe_every(1, Log(log.clone()));
+    let err = sim.run_steps(10_000).unwrap_err();
+    match err {
+        Error::Unstable { step, particle, quantity, suggested_dt, .. } => {
+            assert!(step > 0 && step < 10_000);
+            assert!(particle < 2);
+            assert!(!quantity.is_empty());
+            assert!(suggested_dt < ns(1.0));
+        }
+        e => panic!("expected Unstable, got {e}"),
+    }
+    let (frames, finished) = *log.lock().unwrap();
+    assert!(frames >= 1 && finished);
+}
+
+/// Observers run at the start, every N steps and at the end; run_to_time
+/// stops on the requested time.
+#[test]
+fn observers_and_stop_conditions() {
+    let mut sim = settling_scene(20, 1, 1);
+    let seen = Arc::new(Mutex::new(Vec::new()));
+    let s2 = seen.clone();
+    sim.observe_every(10, move |f: &Frame<'_>| {
+        s2.lock().unwrap().push(f.step);
+        Ok(())
+    });
+    let run = sim.run_to_time(ns(0.253)).unwrap();
+    assert_eq!(run.steps, 25, "0.253 ns at 0.01 ns: the nearest step is the 25th");
+    assert_eq!(*seen.lock().unwrap(), vec![0, 10, 20, 25]);
+}

@@ -4,9 +4,17 @@
 use dryfilm::prelude::*;
 use std::sync::{Arc, Mutex};
 
-fn settling_scene(n: usize, threads: usize, seed: u64) -> Simulation<HertzMindlin, HertzMindlinWall, UniformForce, (), Baoab> {
+fn settling_scene(
+    n: usize,
+    threads: usize,
+    seed: u64,
+) -> Simulation<HertzMindlin, HertzMindlinWall, UniformForce, (), Baoab> {
     let domain = Domain::film(um(0.8), um(0.8)).unwrap();
-    let particles = FilmPacking::monodisperse(n, nm(25.0), nm(150.0)).seed(11).sweeps(50).place(&domain, &Material::silica()).unwrap();
+    let particles = FilmPacking::monodisperse(n, nm(25.0), nm(150.0))
+        .seed(11)
+        .sweeps(50)
+        .place(&domain, &Material::silica())
+        .unwrap();
     Scene::new(particles, domain)
         .pair(HertzMindlin::paper())
         .wall(HertzMindlinWall::paper())
@@ -44,7 +52,8 @@ fn bit_identical_for_one_and_two_threads() {
 #[test]
 fn zero_dt_leaves_state_unchanged() {
     let domain = Domain::film(um(0.5), um(0.5)).unwrap();
-    let particles = FilmPacking::monodisperse(40, nm(25.0), nm(100.0)).seed(2).place(&domain, &Material::silica()).unwrap();
+    let particles =
+        FilmPacking::monodisperse(40, nm(25.0), nm(100.0)).seed(2).place(&domain, &Material::silica()).unwrap();
     let before = particles.clone();
     let mut sim = Scene::new(particles, domain)
         .pair(HertzMindlin::paper())
@@ -70,8 +79,13 @@ fn jammed_start_stays_finite() {
     for ix in 0..6 {
         for iy in 0..6 {
             for iz in 0..2 {
-                p.push_sphere(Vec3::new(ix as f64 * s, iy as f64 * s, 0.95 * r + iz as f64 * s), r, &Material::silica(), 0)
-                    .unwrap();
+                p.push_sphere(
+                    Vec3::new(ix as f64 * s, iy as f64 * s, 0.95 * r + iz as f64 * s),
+                    r,
+                    &Material::silica(),
+                    0,
+                )
+                .unwrap();
             }
         }
     }
@@ -151,4 +165,30 @@ fn observers_and_stop_conditions() {
     let run = sim.run_to_time(ns(0.253)).unwrap();
     assert_eq!(run.steps, 25, "0.253 ns at 0.01 ns: the nearest step is the 25th");
     assert_eq!(*seen.lock().unwrap(), vec![0, 10, 20, 25]);
+}
+
+/// The time-step advisor guards the scene: a dt far beyond the stability
+/// limit of a damped contact is refused under `DtPolicy::Error`, and the
+/// paper's dt = 0.01 ns passes with a warning because it exceeds 0.2 T_R
+/// (Rayleigh time T_R = π r √(ρ/G) / (0.1631 ν + 0.8766), computed here).
+#[test]
+fn advisor_checks_dt_at_build() {
+    use dryfilm::integrate::advisor::{AdvisorInput, DtPolicy};
+    let make = |dt: f64| {
+        let domain = Domain::film(um(0.4), um(0.4)).unwrap();
+        let p = FilmPacking::monodisperse(10, nm(25.0), nm(100.0)).place(&domain, &Material::silica()).unwrap();
+        Scene::new(p, domain)
+            .pair(HertzMindlin::paper())
+            .integrator(ExplicitEuler::new(Langevin::paper()))
+            .dt(dt)
+            .check_dt(AdvisorInput::paper(), DtPolicy::Error)
+            .build()
+    };
+    assert!(matches!(make(ns(1.0)), Err(Error::TimeStep { .. })));
+    let sim = make(ns(0.01)).unwrap();
+    let m = Material::silica();
+    let t_r =
+        std::f64::consts::PI * nm(25.0) * (m.density / m.shear_modulus()).sqrt() / (0.1631 * m.poisson_ratio + 0.8766);
+    assert!(ns(0.01) > 0.2 * t_r);
+    assert!(sim.warnings().iter().any(|w| w.contains("Rayleigh")), "{:?}", sim.warnings());
 }

@@ -1,1 +1,215 @@
-//! dryfilm-integrate
+//! # dryfilm-integrate
+//!
+//! Time integrators for the Langevin equation of the paper (Fujita &
+//! Yamaguchi, Eq. 1),
+//!
+//! ```text
+//! m dv/dt = F(x, v) − ξ v + R(t),   ⟨R_a(t) R_b(t')⟩ = 2 ξ k_B T δ_ab δ(t − t'),   ξ = 6πμr,
+//! I dω/dt = T       [− ζ ω + R_ω(t)   with `Langevin::rotational`, ζ = 8πμr³],
+//! ```
+//!
+//! with the Stokes drag and the Brownian force owned by the integrator
+//! (the thermostat, [`Langevin`]) and every other force ("systematic" forces:
+//! contact, DLVO, capillary…) handed in by the engine.
+//!
+//! Schemes ([`Scheme`]):
+//!
+//! | scheme | order (deterministic) | free-particle ⟨v²⟩ | long-time D | stable (free particle) |
+//! |---|---|---|---|---|
+//! | [`ExplicitEuler`] (paper, Eqs. 12–13) | 1 | (kT/m)/(1 − ξh/2m) | kT/ξ exact | h < 2m/ξ |
+//! | [`SemiImplicitEuler`] | 1 | (kT/m)/(1 − ξh/2m) | kT/ξ exact | h < 2m/ξ |
+//! | [`Baoab`] (default) | 2 | kT/m exact | (kT/ξ)·x coth x, x = ξh/2m | any h |
+//! | [`Gjf`] (2GJ half-step velocity) | 2 | kT/m exact | kT/ξ exact | any h |
+//! | [`Overdamped`] (Brownian dynamics) | 1 (overdamped ODE) | — | kT/ξ exact | any h |
+//!
+//! ## Step protocol
+//!
+//! One step of length `dt` from state n to n+1 is
+//!
+//! 1. [`Integrator::advance`] with the systematic forces/torques at state n;
+//! 2. the engine recomputes the systematic forces at the new state (with the
+//!    velocities as `advance` left them);
+//! 3. [`Integrator::finish`] with those forces. After `finish` the forces
+//!    belong to state n+1 and are reused by the next `advance`.
+//!
+//! [`StepContext::step`] must be `n` (0 for the first step, +1 per step):
+//! the Brownian noise is a pure function of `(seed, particle id, step, stream)`
+//! ([`noise`]), so results are bit-identical for any thread count, any
+//! storage order and after a checkpoint restart.
+//!
+//! ## Rotation
+//!
+//! Spheres carry no orientation state: an isotropic sphere's dynamics do not
+//! depend on it. The angular velocity ω is kicked by the torques
+//! (`ω' = ω + dt T/I` in the paper's Eq. 13; the rotation angle of Eq. 13 is
+//! not stored). With [`Langevin::rotational`] on, each scheme adds the
+//! rotational drag ζ = 8πμr³ and rotational noise in its own form: Euler
+//! forms in the Euler schemes, the exact Ornstein–Uhlenbeck step in BAOAB,
+//! the GJF recursion (exact ⟨ω²⟩ = kT/I) in GJF and the overdamped form in
+//! Brownian dynamics.
+//!
+//! ## Time step
+//!
+//! [`advisor`] reports the contact, Rayleigh and relaxation time scales of a
+//! scene, the scheme's own limits, recommends a dt and checks a given one.
+//!
+//! Units: SI throughout (m, s, kg, N, J, K).
+#![warn(missing_docs)]
+
+mod any;
+mod baoab;
+mod euler;
+mod gjf;
+mod langevin;
+mod overdamped;
+mod par;
+
+pub mod advisor;
+pub mod noise;
+pub mod stability;
+
+pub use any::{AnyIntegrator, Scheme};
+pub use baoab::Baoab;
+pub use euler::{ExplicitEuler, SemiImplicitEuler};
+pub use gjf::Gjf;
+pub use langevin::Langevin;
+pub use overdamped::Overdamped;
+pub use par::PAR_MIN_LEN;
+
+use dryfilm_core::{Error, KinematicsMut, Particles, Result, Vec3};
+
+/// What an integrator needs to know about the step being taken.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepContext {
+    /// Time step dt \[s\]; finite and ≥ 0 (dt = 0 leaves the state unchanged).
+    /// A negative or non-finite dt makes `advance`/`finish` leave the state
+    /// untouched; use [`StepContext::new`] to have it rejected instead.
+    pub dt: f64,
+    /// Index n of the step being taken (state n → n+1), 0 for the first step.
+    /// Part of the noise counter; consecutive steps must pass n, n+1, …
+    pub step: u64,
+    /// Seed of the Brownian noise [-].
+    pub seed: u64,
+    /// Use the ambient rayon pool for the per-particle loop.
+    pub parallel: bool,
+}
+
+impl StepContext {
+    /// A validated context: errors unless `dt` \[s\] is finite and ≥ 0.
+    pub fn new(dt: f64, step: u64, seed: u64, parallel: bool) -> Result<Self> {
+        dryfilm_core::error::check_non_negative("dt [s]", dt)?;
+        Ok(Self { dt, step, seed, parallel })
+    }
+
+    /// True when `dt` is finite and ≥ 0, i.e. when a step will be taken.
+    #[inline]
+    pub fn dt_is_valid(&self) -> bool {
+        self.dt.is_finite() && self.dt >= 0.0
+    }
+}
+
+/// A time integrator of the Langevin equation with its thermostat.
+///
+/// Forces and torques passed in are the systematic ones (everything except
+/// Stokes drag and Brownian noise) at the current state, one entry per
+/// particle in storage order, in N and N m. See the crate documentation for
+/// the step protocol. When slice lengths disagree only the common prefix is
+/// updated (a caller bug, never a panic).
+pub trait Integrator: Send + Sync {
+    /// Short name, e.g. `"baoab"` (the same as [`Scheme::name`] for built-ins).
+    fn name(&self) -> &'static str;
+
+    /// Phase 1 of a step, with the systematic forces \[N\] and torques [N m]
+    /// at the current state.
+    fn advance(&mut self, k: KinematicsMut<'_>, force: &[Vec3], torque: &[Vec3], ctx: &StepContext);
+
+    /// Phase 2 of a step, with the systematic forces \[N\] and torques [N m]
+    /// recomputed at the state `advance` produced.
+    fn finish(&mut self, k: KinematicsMut<'_>, force: &[Vec3], torque: &[Vec3], ctx: &StepContext);
+
+    /// The scheme's own largest stable dt \[s\] for these particles when they
+    /// are free (drag and inertia only, e.g. explicit Euler with drag:
+    /// dt < 2m/ξ); `None` when unconditionally stable for a free particle.
+    /// Contact stiffness limits are the [`advisor`]'s job.
+    fn stability_limit(&self, particles: &Particles) -> Option<f64>;
+
+    /// Thermostat settings in use.
+    fn langevin(&self) -> &Langevin;
+
+    /// The built-in scheme this is, if any.
+    fn scheme(&self) -> Option<Scheme> {
+        None
+    }
+
+    /// True when the stored velocity is a half-step velocity (GJF's 2GJ
+    /// velocity u_{n+1/2}) rather than the on-site velocity v_n.
+    fn half_step_velocity(&self) -> bool {
+        false
+    }
+}
+
+impl<T: Integrator + ?Sized> Integrator for Box<T> {
+    fn name(&self) -> &'static str {
+        (**self).name()
+    }
+    fn advance(&mut self, k: KinematicsMut<'_>, force: &[Vec3], torque: &[Vec3], ctx: &StepContext) {
+        (**self).advance(k, force, torque, ctx)
+    }
+    fn finish(&mut self, k: KinematicsMut<'_>, force: &[Vec3], torque: &[Vec3], ctx: &StepContext) {
+        (**self).finish(k, force, torque, ctx)
+    }
+    fn stability_limit(&self, particles: &Particles) -> Option<f64> {
+        (**self).stability_limit(particles)
+    }
+    fn langevin(&self) -> &Langevin {
+        (**self).langevin()
+    }
+    fn scheme(&self) -> Option<Scheme> {
+        (**self).scheme()
+    }
+    fn half_step_velocity(&self) -> bool {
+        (**self).half_step_velocity()
+    }
+}
+
+/// Smallest of a set of optional limits \[s\].
+pub(crate) fn min_opt(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(x), Some(y)) => Some(x.min(y)),
+        (x, None) => x,
+        (None, y) => y,
+    }
+}
+
+/// Free-particle limit of the Euler schemes: min over particles of 2m/ξ
+/// (and 2I/ζ with rotational drag) \[s\].
+pub(crate) fn euler_free_limit(l: &Langevin, particles: &Particles) -> Option<f64> {
+    if !l.drag {
+        return None;
+    }
+    let mut lim: Option<f64> = None;
+    for i in 0..particles.len() {
+        let r = particles.radius()[i];
+        let xi = l.solvent.stokes_drag(r);
+        if xi > 0.0 {
+            lim = min_opt(lim, Some(2.0 * particles.mass()[i] / xi));
+        }
+        if l.rotational {
+            let zeta = l.solvent.rotational_drag(r);
+            if zeta > 0.0 {
+                lim = min_opt(lim, Some(2.0 * particles.inertia()[i] / zeta));
+            }
+        }
+    }
+    lim
+}
+
+/// Validation shared by the `try_new` constructors.
+pub(crate) fn validate_langevin(l: &Langevin) -> Result<()> {
+    l.validate()
+}
+
+/// Builds an [`Error::Inconsistent`] (helper).
+pub(crate) fn inconsistent(msg: impl Into<String>) -> Error {
+    Error::Inconsistent(msg.into())
+}

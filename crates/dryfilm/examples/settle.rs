@@ -25,7 +25,10 @@ fn main() -> Result<()> {
         .seed(7)
         .build()?;
 
-    println!("{:>8} {:>10} {:>12} {:>10} {:>10} {:>12}", "step", "t [ns]", "on substrate", "contacts", "T_kin [K]", "max δ/r");
+    println!(
+        "{:>8} {:>10} {:>12} {:>10} {:>10} {:>12}",
+        "step", "t [ns]", "on substrate", "contacts", "T_kin [K]", "max δ/r"
+    );
     sim.observe_every(5_000, move |f: &Frame<'_>| {
         let p = f.particles;
         let on = p.pos().iter().zip(p.radius()).filter(|(x, r)| x.z < 1.05 * **r).count();
@@ -49,9 +52,23 @@ fn main() -> Result<()> {
     let on = p.pos().iter().zip(p.radius()).filter(|(x, r)| x.z < 1.05 * **r).count();
     let second = p.pos().iter().zip(p.radius()).filter(|(x, r)| x.z >= 1.05 * **r && x.z < 3.0 * **r).count();
     println!();
-    println!("after {:.0} ns ({} steps, {:.2} s wall, {:.0} ns/particle-step):", run.time * 1e9, run.steps, secs, secs * 1e9 / (run.steps as f64 * p.len() as f64));
+    println!(
+        "after {:.0} ns ({} steps, {:.2} s wall, {:.0} ns/particle-step):",
+        run.time * 1e9,
+        run.steps,
+        secs,
+        secs * 1e9 / (run.steps as f64 * p.len() as f64)
+    );
     println!("  {on} of {} spheres rest on the substrate, {second} sit on top of others", p.len());
-    println!("  {} sphere–sphere contacts, {} sphere–substrate contacts", sim.stats().contacts, sim.stats().wall_contacts);
-    println!("  largest overlap {:.2e} of a radius; solvent temperature {:.2} K", sim.stats().max_overlap_ratio, solvent.temperature);
+    println!(
+        "  {} sphere–sphere contacts, {} sphere–substrate contacts",
+        sim.stats().contacts,
+        sim.stats().wall_contacts
+    );
+    println!(
+        "  largest overlap {:.2e} of a radius; solvent temperature {:.2} K",
+        sim.stats().max_overlap_ratio,
+        solvent.temperature
+    );
     Ok(())
 }

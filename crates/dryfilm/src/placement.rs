@@ -55,7 +55,8 @@ impl FilmPacking {
 
     /// Volume fraction N·V_sphere / (Lx Ly h0) of this request in `domain` [-].
     pub fn volume_fraction(&self, domain: &Domain) -> f64 {
-        self.radii.iter().map(|&r| dryfilm_core::units::sphere_volume(r)).sum::<f64>() / (domain.area() * self.thickness)
+        self.radii.iter().map(|&r| dryfilm_core::units::sphere_volume(r)).sum::<f64>()
+            / (domain.area() * self.thickness)
     }
 
     /// Centres of the placed spheres [m], in the order of `radii`.
@@ -139,7 +140,8 @@ fn densest_lattice(domain: &Domain, s: f64, z_lo: f64, z_hi: f64) -> Vec<Vec3> {
         ny -= 1; // periodic offset rows need an even count
     }
     let hex = ny >= 2;
-    let (ny, ay) = if hex { (ny, ly / ny as f64) } else { (((ly / s).floor() as usize).max(1), ly / ((ly / s).floor().max(1.0))) };
+    let (ny, ay) =
+        if hex { (ny, ly / ny as f64) } else { (((ly / s).floor() as usize).max(1), ly / ((ly / s).floor().max(1.0))) };
     let layer = |shift: (f64, f64), z: f64| -> Vec<Vec3> {
         let mut v = Vec::with_capacity(nx * ny);
         for iy in 0..ny {
@@ -205,7 +207,18 @@ impl<'a> HardSphereMc<'a> {
         let ncy = ((domain.ly() / s).floor() as usize).max(1);
         let ncz = ((thickness / s).floor() as usize).max(1);
         let cell = s;
-        let mut mc = Self { domain, radii, pos, clearance, thickness, cell, ncx, ncy, ncz, cells: vec![Vec::new(); ncx * ncy * ncz] };
+        let mut mc = Self {
+            domain,
+            radii,
+            pos,
+            clearance,
+            thickness,
+            cell,
+            ncx,
+            ncy,
+            ncz,
+            cells: vec![Vec::new(); ncx * ncy * ncz],
+        };
         for i in 0..mc.pos.len() {
             let c = mc.cell_of(mc.pos[i]);
             mc.cells[c].push(i);
@@ -264,7 +277,8 @@ impl<'a> HardSphereMc<'a> {
             let mut accepted = 0usize;
             for _ in 0..n {
                 let i = rng.gen_range(0..n);
-                let delta = Vec3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)) * step;
+                let delta =
+                    Vec3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)) * step;
                 let trial = self.domain.wrap(self.pos[i] + delta);
                 if self.fits(i, trial) {
                     let (old, new) = (self.cell_of(self.pos[i]), self.cell_of(trial));

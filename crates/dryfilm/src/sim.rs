@@ -3,10 +3,11 @@
 use crate::observe::{Frame, Observer};
 use dryfilm_core::error::{check_non_negative, check_positive};
 use dryfilm_core::{
-    Body, BodyForce, Domain, Environment, Error, Force, InterfaceLaw, InterfaceState, NoInterface, PairForce, Particles,
-    Result, SystemView, Vec3, WallForce, WallGeom,
+    Body, BodyForce, Domain, Environment, Error, Force, InterfaceLaw, InterfaceState, NoInterface, PairForce,
+    Particles, Result, SystemView, Vec3, WallForce, WallGeom,
 };
 use dryfilm_grid::{CellGrid, PairList};
+use dryfilm_integrate::advisor::{advise_dyn, AdvisorInput, DtPolicy};
 use dryfilm_integrate::{Baoab, Integrator, StepContext};
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -54,6 +55,7 @@ struct Common {
     skin: Option<f64>,
     max_overlap_ratio: f64,
     diameter: Option<f64>,
+    advisor: Option<(AdvisorInput, DtPolicy)>,
 }
 
 impl Scene {
@@ -71,6 +73,7 @@ impl Scene {
                 skin: None,
                 max_overlap_ratio: 0.25,
                 diameter: None,
+                advisor: None,
             },
             pair: (),
             wall: (),
@@ -84,19 +87,47 @@ impl Scene {
 impl<P, W, B, M, I> Scene<P, W, B, M, I> {
     /// Sphere–sphere laws (a tuple of laws is evaluated in one fused loop).
     pub fn pair<P2: PairForce>(self, pair: P2) -> Scene<P2, W, B, M, I> {
-        Scene { common: self.common, pair, wall: self.wall, body: self.body, many: self.many, integrator: self.integrator }
+        Scene {
+            common: self.common,
+            pair,
+            wall: self.wall,
+            body: self.body,
+            many: self.many,
+            integrator: self.integrator,
+        }
     }
     /// Sphere–substrate laws (ignored in a domain without substrate).
     pub fn wall<W2: WallForce>(self, wall: W2) -> Scene<P, W2, B, M, I> {
-        Scene { common: self.common, pair: self.pair, wall, body: self.body, many: self.many, integrator: self.integrator }
+        Scene {
+            common: self.common,
+            pair: self.pair,
+            wall,
+            body: self.body,
+            many: self.many,
+            integrator: self.integrator,
+        }
     }
     /// One-body laws (they see the interface and time).
     pub fn body<B2: BodyForce>(self, body: B2) -> Scene<P, W, B2, M, I> {
-        Scene { common: self.common, pair: self.pair, wall: self.wall, body, many: self.many, integrator: self.integrator }
+        Scene {
+            common: self.common,
+            pair: self.pair,
+            wall: self.wall,
+            body,
+            many: self.many,
+            integrator: self.integrator,
+        }
     }
     /// Many-body laws.
     pub fn force<M2: Force>(self, many: M2) -> Scene<P, W, B, M2, I> {
-        Scene { common: self.common, pair: self.pair, wall: self.wall, body: self.body, many, integrator: self.integrator }
+        Scene {
+            common: self.common,
+            pair: self.pair,
+            wall: self.wall,
+            body: self.body,
+            many,
+            integrator: self.integrator,
+        }
     }
     /// The integrator (it owns Stokes drag and Brownian noise).
     pub fn integrator<I2: Integrator>(self, integrator: I2) -> Scene<P, W, B, M, I2> {
@@ -137,6 +168,13 @@ impl<P, W, B, M, I> Scene<P, W, B, M, I> {
         self.common.diameter = Some(d);
         self
     }
+    /// Checks dt with the time-step advisor when the scene is built: under
+    /// [`DtPolicy::Error`] a dt beyond a stability limit is an
+    /// [`Error::TimeStep`]; warnings land in [`Simulation::warnings`].
+    pub fn check_dt(mut self, input: AdvisorInput, policy: DtPolicy) -> Self {
+        self.common.advisor = Some((input, policy));
+        self
+    }
 }
 
 impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Scene<P, W, B, M, I> {
@@ -149,6 +187,13 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Scene<P,
         let mean_d = if n > 0 { 2.0 * c.particles.radius().iter().sum::<f64>() / n as f64 } else { 1.0 };
         let diameter = check_positive("diameter [m]", c.diameter.unwrap_or(mean_d))?;
         let skin = check_positive("skin [m]", c.skin.unwrap_or(0.1 * mean_d))?;
+        let mut warnings = Vec::new();
+        let mut recommended_dt = None;
+        if let Some((input, policy)) = &c.advisor {
+            let report = advise_dyn(input, &self.integrator)?;
+            warnings = report.check(c.dt, *policy)?;
+            recommended_dt = Some(report.recommended_dt);
+        }
         let mut particles = c.particles;
         for k in 0..n {
             let p = particles.pos()[k];
@@ -191,6 +236,8 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Scene<P,
             wall_history: vec![Default::default(); n],
             stats: StepStats::default(),
             observers: Vec::new(),
+            warnings,
+            recommended_dt,
         };
         // Forces of the initial state; histories do not advance (dt = 0).
         sim.with_pool(|s| s.compute_forces(0.0))?;
@@ -217,7 +264,7 @@ struct ObserverSlot {
 }
 
 /// A running simulation: the state, the force laws and the integrator.
-pub struct Simulation<P, W, B, M, I> {
+pub struct Simulation<P: PairForce, W: WallForce, B, M, I> {
     particles: Particles,
     domain: Domain,
     interface: Box<dyn InterfaceLaw>,
@@ -239,6 +286,8 @@ pub struct Simulation<P, W, B, M, I> {
     wall_history: Vec<W::History>,
     stats: StepStats,
     observers: Vec<ObserverSlot>,
+    warnings: Vec<String>,
+    recommended_dt: Option<f64>,
 }
 
 /// Why a run ended.
@@ -302,6 +351,10 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
     /// The integrator.
     pub fn integrator(&self) -> &I {
         &self.integrator
+    }
+    /// Warnings of the time-step advisor (empty without [`Scene::check_dt`]).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
     /// Number of Verlet-list rebuilds so far.
     pub fn neighbour_rebuilds(&self) -> u64 {
@@ -500,12 +553,14 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
                     })
                     .reduce(|| (0.0, usize::MAX, 0), reduce)
             } else {
-                items.enumerate().map(|x| {
-                    let k = x.0;
-                    let (ov, t) = kernel(x);
-                    (ov, k, t)
-                })
-                .fold((0.0, usize::MAX, 0), reduce)
+                items
+                    .enumerate()
+                    .map(|x| {
+                        let k = x.0;
+                        let (ov, t) = kernel(x);
+                        (ov, k, t)
+                    })
+                    .fold((0.0, usize::MAX, 0), reduce)
             };
             stats.wall_contacts = touching;
             if ov > 0.0 {
@@ -551,7 +606,7 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
             particle: p.ids()[k],
             quantity,
             value,
-            suggested_dt: 0.5 * self.dt,
+            suggested_dt: self.recommended_dt.map_or(0.5 * self.dt, |r| r.min(0.5 * self.dt)),
         };
         for k in 0..p.len() {
             let (x, v, w) = (p.pos()[k], p.vel()[k], p.omega()[k]);

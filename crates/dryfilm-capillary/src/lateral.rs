@@ -1,0 +1,688 @@
+//! Lateral capillary immersion force with visibility screening (the paper's
+//! Eq. 6 and Fig. 3) as a many-body [`Force`], and its unscreened two-body
+//! form as a [`PairForce`].
+//!
+//! # Law
+//!
+//! Between two protruding spheres i and j, in the x–y plane, along the
+//! horizontal minimum-image separation d = (x_j − x_i)_xy, L = |d|:
+//!
+//! `F_i = 2πγ Q_i Q_j β_ij g(L̂)/L̂ · d`,  `L̂ = max(L, r_i + r_j)`,
+//!
+//! with `g(L) = 1/L` ([`LateralLaw::InverseDistance`], the paper) or
+//! `g(L) = q K₁(qL)` ([`LateralLaw::BesselK1`]). Attractive (towards j) for
+//! Q_i Q_j > 0, repulsive for Q_i Q_j < 0; magnitude 2πγ Q_i Q_j β g(L) for
+//! L ≥ r_i + r_j.
+//!
+//! **Regularisation below contact**: for L < r_i + r_j the magnitude falls
+//! linearly, `2πγ Q_i Q_j β g(r_i + r_j) · L/(r_i + r_j)` (a harmonic core):
+//! continuous at contact, bounded by its contact value, zero with a
+//! well-defined (zero) vector at L = 0, so overlapping or vertically stacked
+//! spheres get no singular force.
+//!
+//! # Visible ratio β (Fig. 3)
+//!
+//! Seen from i's centre, in horizontal projection, sphere j covers the
+//! bearing interval `φ_j ± asin(min(r_j/L, 1))` (2 asin(r_j/L) wide; half a
+//! circle when i's centre lies under j's disc). β_ij is the fraction of that
+//! interval not covered by the intervals of protruding spheres **strictly
+//! nearer** to i (by horizontal centre distance). Spheres whose distances
+//! agree to a relative 1e-10 form one shell and do not hide each other
+//! (each is tested against the strictly nearer ones only), so the result
+//! does not depend on storage order. Angles below 1e-12 rad are rounding:
+//! gaps between covered intervals narrower than that count as closed
+//! (touching spheres of a perfect lattice close the horizon exactly), a
+//! sphere with less than that visible is hidden (β = 0), and one with less
+//! than that covered is fully visible (β = 1).
+//!
+//! Search: rings of the [`NeighbourQuery`] outward from i; after ring k
+//! every sphere nearer than k·w (w the ring width) is known, so candidates
+//! are processed in order of distance up to there, and the search stops as
+//! soon as the covered set is the whole circle, or at the maximum radius
+//! (default and upper limit: half the shorter box side). Cost per
+//! protruding sphere O(k log k) for the k candidates seen before the horizon
+//! closes.
+//!
+//! **Screening** ([`Screening`]): the default is symmetric,
+//! β̄_ij = (β_ij + β_ji)/2 applied to both spheres (Newton's third law,
+//! momentum conserved); [`Screening::OneSided`] is the paper's literal
+//! form, F_i with β_ij and F_j with β_ji.
+//!
+//! Spheres that do not protrude take no part: they neither feel, exert nor
+//! hide anything.
+
+use crate::bessel::k0_k1;
+use crate::geometry::{nan_height, protrudes, CapillaryParams};
+use dryfilm_core::error::check_positive;
+use dryfilm_core::{Error, Force, NeighbourQuery, PairForce, PairGeom, PairOut, Result, SystemView, Vec3};
+use std::f64::consts::PI;
+
+/// Relative tolerance under which two horizontal distances count as equal [-].
+pub const DISTANCE_TIE_TOLERANCE: f64 = 1e-10;
+/// Gaps between covered bearing intervals narrower than this are closed [rad].
+pub const ANGLE_TOLERANCE: f64 = 1e-12;
+
+/// Distance dependence of the lateral force.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum LateralLaw {
+    /// g(L) = 1/L: the paper's Eq. 6a, the r ≪ L ≪ 1/q limit. Default.
+    #[default]
+    InverseDistance,
+    /// g(L) = q K₁(qL) (Kralchevsky–Nagayama), for large L or thick films.
+    BesselK1 {
+        /// Inverse capillary length q [1/m], > 0.
+        q: f64,
+    },
+}
+
+impl LateralLaw {
+    /// The kernel g(L) [1/m] at horizontal distance `l` [m]; the force
+    /// magnitude is 2πγ Q_i Q_j β g(L). No regularisation (g(0) = ∞).
+    #[inline]
+    pub fn kernel(&self, l: f64) -> f64 {
+        match *self {
+            LateralLaw::InverseDistance => 1.0 / l,
+            LateralLaw::BesselK1 { q } => q * k0_k1(q * l).1,
+        }
+    }
+
+    /// Dimensionless potential Φ(L) with U = 2πγ Q_i Q_j Φ (β = 1) and the
+    /// regularised force, zero at contact `lc = r_i + r_j` [m]: ln(L/lc)
+    /// (inverse distance) or K₀(q lc) − K₀(qL) (Bessel) for L ≥ lc, and
+    /// g(lc)(L² − lc²)/(2 lc) below. `l` [m].
+    pub fn potential(&self, l: f64, lc: f64) -> f64 {
+        if l < lc {
+            return self.kernel(lc) * (l * l - lc * lc) / (2.0 * lc);
+        }
+        match *self {
+            LateralLaw::InverseDistance => (l / lc).ln(),
+            LateralLaw::BesselK1 { q } => k0_k1(q * lc).0 - k0_k1(q * l).0,
+        }
+    }
+
+    fn validate(self) -> Result<Self> {
+        if let LateralLaw::BesselK1 { q } = self {
+            check_positive("inverse capillary length q [1/m]", q)?;
+        }
+        Ok(self)
+    }
+}
+
+/// How the visible ratio enters the two spheres' forces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Screening {
+    /// β̄_ij = (β_ij + β_ji)/2 on both spheres: Newton's third law holds
+    /// pair by pair, total momentum is conserved. Default.
+    #[default]
+    Symmetric,
+    /// The paper's one-sided form: sphere i feels β_ij, j feels β_ji.
+    OneSided,
+}
+
+/// Counters of the last evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct LateralStats {
+    /// Protruding spheres.
+    pub protruding: usize,
+    /// Directed pairs (i sees j) with β_ij > 0.
+    pub visible_pairs: usize,
+    /// Candidates whose visibility was computed (summed over i).
+    pub candidates: usize,
+    /// Rings scanned (summed over i).
+    pub rings: usize,
+    /// Spheres whose horizon closed before the maximum radius.
+    pub closed_horizons: usize,
+}
+
+/// A sphere visible from another, as reported by [`LateralCapillary::visible_from`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Visible {
+    /// Storage index of the visible sphere j.
+    pub index: usize,
+    /// One-sided visible ratio β_ij as seen from i [-], in (0, 1].
+    pub beta: f64,
+    /// Horizontal distance L_ij [m].
+    pub distance: f64,
+    /// Minimum-image separation x_j − x_i [m] (as the query reported it).
+    pub separation: Vec3,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Cand {
+    j: usize,
+    id: u32,
+    l: f64,
+    dx: f64,
+    dy: f64,
+    phi: f64,
+    half: f64,
+}
+
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    charge: Vec<f64>,
+    protr: Vec<bool>,
+    pool: Vec<Cand>,
+    arcs: Vec<(f64, f64)>,
+}
+
+/// Lateral capillary immersion force between protruding spheres, screened
+/// by the visible ratio β (see the [module docs](self)).
+///
+/// Holds reusable scratch (per-sphere charges, candidate pool, covered
+/// arcs): after the first evaluation of a system, evaluations do not
+/// allocate unless the system grows.
+///
+/// Determinism: β_ij is a function of the minimum-image separations alone,
+/// bitwise independent of storage order and of the ring width. Forces are
+/// the same for any storage order up to floating-point summation order; in
+/// [`Screening::OneSided`] mode, with a query that reports
+/// `d = min_image(x_j − x_i)` bitwise as [`dryfilm_core::BruteForceQuery`]
+/// does, they are bitwise independent of it (each sphere sums its pairs in
+/// (distance, id) order).
+#[derive(Debug, Clone)]
+pub struct LateralCapillary {
+    params: CapillaryParams,
+    law: LateralLaw,
+    screening: Screening,
+    max_radius: Option<f64>,
+    scratch: Scratch,
+    stats: LateralStats,
+}
+
+impl Default for LateralCapillary {
+    /// [`LateralCapillary::paper`].
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+impl LateralCapillary {
+    /// The force with the given parameters, 1/L law, symmetric screening,
+    /// maximum radius half the shorter box side.
+    pub fn new(params: CapillaryParams) -> Self {
+        Self {
+            params,
+            law: LateralLaw::InverseDistance,
+            screening: Screening::Symmetric,
+            max_radius: None,
+            scratch: Scratch::default(),
+            stats: LateralStats::default(),
+        }
+    }
+
+    /// The paper's law (γ = 72.75 mN/m assumed, θ = 60°, flat film, 1/L),
+    /// with the crate's default symmetric screening; add
+    /// `.with_screening(Screening::OneSided)` for the paper's literal form.
+    pub fn paper() -> Self {
+        Self::new(CapillaryParams::paper())
+    }
+
+    /// Sets the distance law; errors if the Bessel law's q is not positive
+    /// and finite.
+    pub fn with_law(mut self, law: LateralLaw) -> Result<Self> {
+        self.law = law.validate()?;
+        Ok(self)
+    }
+
+    /// Sets the screening mode.
+    pub fn with_screening(mut self, screening: Screening) -> Self {
+        self.screening = screening;
+        self
+    }
+
+    /// Sets the largest horizontal search radius [m] (> 0, finite); at
+    /// evaluation it is capped at half the shorter box side.
+    pub fn with_max_radius(mut self, radius: f64) -> Result<Self> {
+        self.max_radius = Some(check_positive("maximum search radius [m]", radius)?);
+        Ok(self)
+    }
+
+    /// The capillary parameters.
+    pub fn params(&self) -> &CapillaryParams {
+        &self.params
+    }
+    /// The distance law.
+    pub fn law(&self) -> LateralLaw {
+        self.law
+    }
+    /// The screening mode.
+    pub fn screening(&self) -> Screening {
+        self.screening
+    }
+    /// Counters of the last evaluation.
+    pub fn stats(&self) -> LateralStats {
+        self.stats
+    }
+
+    /// The search radius used in a box of sides `lx`, `ly` [m]: the user's
+    /// value capped at min(lx, ly)/2, or min(lx, ly)/2 [m].
+    pub fn effective_max_radius(&self, lx: f64, ly: f64) -> f64 {
+        let half = 0.5 * lx.min(ly);
+        self.max_radius.map_or(half, |r| r.min(half))
+    }
+
+    /// Unscreened (β = 1) force magnitude [N] between charges `qi`, `qj`
+    /// [m] of spheres of radii `ri`, `rj` [m] at horizontal distance `l` [m],
+    /// regularised below contact; positive = attractive.
+    pub fn pair_force(&self, qi: f64, qj: f64, l: f64, ri: f64, rj: f64) -> f64 {
+        let lc = ri + rj;
+        let lh = l.max(lc);
+        2.0 * PI * self.params.surface_tension() * qi * qj * self.law.kernel(lh) * l.min(lh) / lh
+    }
+
+    /// Unscreened (β = 1) pair potential [J], zero at contact (see
+    /// [`LateralLaw::potential`]); `qi`, `qj`, `l`, `ri`, `rj` as in
+    /// [`pair_force`](Self::pair_force).
+    pub fn pair_energy(&self, qi: f64, qj: f64, l: f64, ri: f64, rj: f64) -> f64 {
+        2.0 * PI * self.params.surface_tension() * qi * qj * self.law.potential(l, ri + rj)
+    }
+
+    /// Charges and protrusion flags into scratch; returns the number of
+    /// protruding spheres.
+    fn prepare(&mut self, sys: &SystemView<'_>) -> Result<usize> {
+        let h = sys.env.interface.height;
+        if h.is_nan() {
+            return Err(nan_height(h));
+        }
+        let p = sys.particles;
+        let n = p.len();
+        let Scratch { charge, protr, .. } = &mut self.scratch;
+        charge.clear();
+        protr.clear();
+        let mut count = 0;
+        for (x, &r) in p.pos().iter().zip(p.radius()) {
+            let on = protrudes(h, x.z, r);
+            protr.push(on);
+            charge.push(if on { self.params.charge(h, x.z, r) } else { 0.0 });
+            count += on as usize;
+        }
+        debug_assert_eq!(charge.len(), n);
+        Ok(count)
+    }
+
+    /// The spheres visible from sphere `i` (storage index) with their
+    /// one-sided β_ij, in order of distance, into `out` (cleared first).
+    /// Empty when i does not protrude. Errors on a NaN interface height, an
+    /// index out of range or a bad ring width.
+    pub fn visible_from<Q: NeighbourQuery>(
+        &mut self,
+        sys: &SystemView<'_>,
+        q: &Q,
+        i: usize,
+        out: &mut Vec<Visible>,
+    ) -> Result<()> {
+        out.clear();
+        let n = sys.particles.len();
+        if i >= n {
+            return Err(Error::Inconsistent(format!("sphere index {i} out of range (n = {n})")));
+        }
+        self.prepare(sys)?;
+        if !self.scratch.protr[i] {
+            return Ok(());
+        }
+        let w = ring_width(q)?;
+        let max_r = self.effective_max_radius(sys.domain.lx(), sys.domain.ly());
+        let Scratch { protr, pool, arcs, .. } = &mut self.scratch;
+        let mut stats = LateralStats::default();
+        let ctx = Ctx { protr, radius: sys.particles.radius(), ids: sys.particles.ids(), max_r, w };
+        search(&ctx, q, i, pool, arcs, &mut stats, |c, beta| {
+            out.push(Visible { index: c.j, beta, distance: c.l, separation: Vec3::new(c.dx, c.dy, 0.0) })
+        });
+        // the z component of the separation is not kept by the search: fill it in
+        let pos = sys.particles.pos();
+        for v in out.iter_mut() {
+            v.separation.z = pos[v.index].z - pos[i].z;
+        }
+        Ok(())
+    }
+}
+
+fn ring_width<Q: NeighbourQuery>(q: &Q) -> Result<f64> {
+    let w = q.ring_width();
+    check_positive("ring width of the neighbour query [m]", w)
+}
+
+struct Ctx<'a> {
+    protr: &'a [bool],
+    radius: &'a [f64],
+    ids: &'a [u32],
+    max_r: f64,
+    w: f64,
+}
+
+#[inline]
+fn tie(a: f64, b: f64) -> bool {
+    b - a <= DISTANCE_TIE_TOLERANCE * b
+}
+
+/// The up to two pieces of `[phi − half, phi + half]` inside [−π, π].
+#[inline]
+fn pieces(phi: f64, half: f64) -> ([(f64, f64); 2], usize) {
+    let (a, b) = (phi - half, phi + half);
+    if a < -PI {
+        ([(-PI, b), (a + 2.0 * PI, PI)], 2)
+    } else if b > PI {
+        ([(-PI, b - 2.0 * PI), (a, PI)], 2)
+    } else {
+        ([(a, b), (0.0, 0.0)], 1)
+    }
+}
+
+/// Length of `[a, b]` covered by the sorted disjoint `arcs`.
+#[inline]
+fn covered(arcs: &[(f64, f64)], a: f64, b: f64) -> f64 {
+    let mut k = arcs.partition_point(|x| x.1 <= a);
+    let mut sum = 0.0;
+    while k < arcs.len() && arcs[k].0 < b {
+        sum += arcs[k].1.min(b) - arcs[k].0.max(a);
+        k += 1;
+    }
+    sum
+}
+
+/// Inserts `[a, b]` into the sorted disjoint `arcs`, merging arcs closer
+/// than [`ANGLE_TOLERANCE`].
+#[inline]
+fn insert(arcs: &mut Vec<(f64, f64)>, mut a: f64, mut b: f64) {
+    let lo = arcs.partition_point(|x| x.1 < a - ANGLE_TOLERANCE);
+    let hi = arcs.partition_point(|x| x.0 <= b + ANGLE_TOLERANCE);
+    if lo < hi {
+        a = a.min(arcs[lo].0);
+        b = b.max(arcs[hi - 1].1);
+        arcs[lo] = (a, b);
+        arcs.drain(lo + 1..hi);
+    } else {
+        arcs.insert(lo, (a, b));
+    }
+}
+
+#[inline]
+fn horizon_closed(arcs: &[(f64, f64)]) -> bool {
+    arcs.len() == 1 && arcs[0].0 <= -PI + ANGLE_TOLERANCE && arcs[0].1 >= PI - ANGLE_TOLERANCE
+}
+
+/// Ring search around `i`: calls `emit(candidate, β_ij)` for every sphere
+/// with β_ij > 0, in order of (distance, id).
+fn search<Q: NeighbourQuery, F: FnMut(&Cand, f64)>(
+    ctx: &Ctx<'_>,
+    q: &Q,
+    i: usize,
+    pool: &mut Vec<Cand>,
+    arcs: &mut Vec<(f64, f64)>,
+    stats: &mut LateralStats,
+    mut emit: F,
+) {
+    pool.clear();
+    arcs.clear();
+    let max_r = ctx.max_r;
+    let mut ring = 0usize;
+    loop {
+        stats.rings += 1;
+        let more = q.for_each_in_ring(i, ring, |j, d| {
+            if j != i && ctx.protr.get(j) == Some(&true) {
+                let l = (d.x * d.x + d.y * d.y).sqrt();
+                if l <= max_r {
+                    pool.push(Cand { j, id: ctx.ids[j], l, dx: d.x, dy: d.y, phi: 0.0, half: 0.0 });
+                }
+            }
+        });
+        let reached = ring as f64 * ctx.w;
+        let all_seen = !more || reached >= max_r;
+        let by_distance = |a: &Cand, b: &Cand| a.l.total_cmp(&b.l).then(a.id.cmp(&b.id));
+        let limit = if all_seen {
+            pool.sort_unstable_by(by_distance);
+            pool.len()
+        } else {
+            // everything nearer than `reached` is known: move those to the
+            // front (keeping a margin so that no shell of equal distances is
+            // split across rings) and sort only them
+            let thr = reached * (1.0 - 2.0 * DISTANCE_TIE_TOLERANCE);
+            let mut s = 0;
+            let mut tail_min = f64::INFINITY;
+            for k in 0..pool.len() {
+                if pool[k].l < thr {
+                    pool.swap(s, k);
+                    s += 1;
+                } else {
+                    tail_min = tail_min.min(pool[k].l);
+                }
+            }
+            pool[..s].sort_unstable_by(by_distance);
+            while s > 0 && tie(pool[s - 1].l, tail_min) {
+                tail_min = pool[s - 1].l;
+                s -= 1;
+            }
+            s
+        };
+        let mut closed = false;
+        let mut a = 0;
+        while a < limit {
+            let mut b = a + 1;
+            while b < limit && tie(pool[b - 1].l, pool[b].l) {
+                b += 1;
+            }
+            for c in &mut pool[a..b] {
+                stats.candidates += 1;
+                c.half = (ctx.radius[c.j] / c.l).min(1.0).asin();
+                c.phi = c.dy.atan2(c.dx);
+                let (ps, np) = pieces(c.phi, c.half);
+                let hidden: f64 = ps[..np].iter().map(|&(x, y)| covered(arcs, x, y)).sum();
+                // angles below ANGLE_TOLERANCE are rounding: snap to fully visible / hidden
+                let open = 2.0 * c.half - hidden;
+                let beta = if open <= ANGLE_TOLERANCE {
+                    0.0
+                } else if hidden <= ANGLE_TOLERANCE {
+                    1.0
+                } else {
+                    (open / (2.0 * c.half)).clamp(0.0, 1.0)
+                };
+                if beta > 0.0 {
+                    stats.visible_pairs += 1;
+                    emit(c, beta);
+                } else {
+                    c.half = 0.0; // fully hidden: its interval adds nothing
+                }
+            }
+            for c in &pool[a..b] {
+                if c.half > 0.0 {
+                    let (ps, np) = pieces(c.phi, c.half);
+                    for &(x, y) in &ps[..np] {
+                        insert(arcs, x, y);
+                    }
+                }
+            }
+            if horizon_closed(arcs) {
+                closed = true;
+                break;
+            }
+            a = b;
+        }
+        if closed {
+            stats.closed_horizons += 1;
+            break;
+        }
+        if all_seen {
+            break;
+        }
+        pool.drain(..limit);
+        ring += 1;
+    }
+}
+
+impl Force for LateralCapillary {
+    fn accumulate<Q: NeighbourQuery>(
+        &mut self,
+        sys: &SystemView<'_>,
+        q: &Q,
+        force: &mut [Vec3],
+        torque: &mut [Vec3],
+    ) -> Result<()> {
+        let n = sys.particles.len();
+        if force.len() != n || torque.len() != n {
+            return Err(Error::Inconsistent(format!(
+                "force/torque buffers have lengths {}/{} but there are {n} particles",
+                force.len(),
+                torque.len()
+            )));
+        }
+        self.stats = LateralStats::default();
+        let protruding = self.prepare(sys)?;
+        self.stats.protruding = protruding;
+        if protruding < 2 {
+            return Ok(());
+        }
+        let w = ring_width(q)?;
+        let max_r = self.effective_max_radius(sys.domain.lx(), sys.domain.ly());
+        let two_pi_gamma = 2.0 * PI * self.params.surface_tension();
+        let law = self.law;
+        let symmetric = self.screening == Screening::Symmetric;
+        let radius = sys.particles.radius();
+        let Scratch { charge, protr, pool, arcs } = &mut self.scratch;
+        let ctx = Ctx { protr, radius, ids: sys.particles.ids(), max_r, w };
+        let mut stats = self.stats;
+        for i in 0..n {
+            if !ctx.protr[i] {
+                continue;
+            }
+            let qi = charge[i];
+            let ri = radius[i];
+            search(&ctx, q, i, pool, arcs, &mut stats, |c, beta| {
+                let qq = qi * charge[c.j];
+                if qq == 0.0 {
+                    return;
+                }
+                let lh = c.l.max(ri + radius[c.j]);
+                let fac = two_pi_gamma * qq * beta * law.kernel(lh) / lh;
+                let v = Vec3::new(fac * c.dx, fac * c.dy, 0.0);
+                if symmetric {
+                    let half = 0.5 * v;
+                    force[i] += half;
+                    force[c.j] -= half;
+                } else {
+                    force[i] += v;
+                }
+            });
+        }
+        self.stats = stats;
+        Ok(())
+    }
+}
+
+/// The unscreened lateral law between spheres of one fixed capillary
+/// charge Q, as a [`PairForce`]: `F_i = 2πγQ² g(L̂)/L̂ · d_xy` (always
+/// attractive, horizontal, regularised below contact like
+/// [`LateralCapillary`]), zero beyond the surface gap `range`.
+///
+/// For scenes and tests with spheres pinned at known heights (e.g. two
+/// spheres on the substrate under a film of known thickness), and for the
+/// conformance test kit. No screening, no interface: Q is a parameter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LateralPair {
+    two_pi_gamma_qq: f64,
+    law: LateralLaw,
+    range: f64,
+}
+
+impl LateralPair {
+    /// Surface tension from `params`, capillary charge `charge` [m]
+    /// (finite), distance law `law`, and the largest surface gap `range`
+    /// [m] (≥ 0, finite) at which the pair still interacts.
+    pub fn new(params: &CapillaryParams, charge: f64, law: LateralLaw, range: f64) -> Result<Self> {
+        if !charge.is_finite() {
+            return Err(Error::invalid("capillary charge Q [m]", charge, "finite"));
+        }
+        dryfilm_core::error::check_non_negative("lateral pair range [m]", range)?;
+        let law = law.validate()?;
+        Ok(Self { two_pi_gamma_qq: 2.0 * PI * params.surface_tension() * charge * charge, law, range })
+    }
+}
+
+impl PairForce for LateralPair {
+    type History = ();
+    fn cutoff(&self) -> f64 {
+        self.range
+    }
+    #[inline]
+    fn eval(&self, g: &PairGeom, _: &mut (), _: f64) -> PairOut {
+        if g.gap > self.range || g.gap.is_nan() {
+            return PairOut::ZERO;
+        }
+        let (dx, dy) = (g.d.x, g.d.y);
+        let l = (dx * dx + dy * dy).sqrt();
+        let lh = l.max(g.i.radius + g.j.radius);
+        let fac = self.two_pi_gamma_qq * self.law.kernel(lh) / lh;
+        PairOut::central(Vec3::new(fac * dx, fac * dy, 0.0))
+    }
+    fn energy(&self, g: &PairGeom) -> Option<f64> {
+        if g.gap > self.range || g.gap.is_nan() {
+            return Some(0.0);
+        }
+        let l = (g.d.x * g.d.x + g.d.y * g.d.y).sqrt();
+        Some(self.two_pi_gamma_qq * self.law.potential(l, g.i.radius + g.j.radius))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn arcs_merge_and_wrap() {
+        let mut arcs = Vec::new();
+        insert(&mut arcs, 0.0, 1.0);
+        insert(&mut arcs, 2.0, 3.0);
+        assert_eq!(arcs.len(), 2);
+        assert!((covered(&arcs, 0.5, 2.5) - 1.0).abs() < 1e-15);
+        insert(&mut arcs, 1.0 + 0.5 * ANGLE_TOLERANCE, 2.0);
+        assert_eq!(arcs, vec![(0.0, 3.0)]);
+        let (p, n) = pieces(PI - 0.1, 0.3);
+        assert_eq!(n, 2);
+        assert!((p[0].1 - (-PI + 0.2)).abs() < 1e-15 && (p[1].0 - (PI - 0.4)).abs() < 1e-15);
+        let (p, n) = pieces(-PI + 0.1, 0.3);
+        assert_eq!(n, 2);
+        assert!((p[0].1 - (-PI + 0.4)).abs() < 1e-15 && (p[1].0 - (PI - 0.2)).abs() < 1e-15);
+        insert(&mut arcs, -PI, -1.0);
+        insert(&mut arcs, 3.0, PI);
+        assert!(!horizon_closed(&arcs));
+        insert(&mut arcs, -1.0, 0.0);
+        assert!(horizon_closed(&arcs), "{arcs:?}");
+    }
+
+    #[test]
+    fn law_kernels_and_potentials() {
+        let l = LateralLaw::InverseDistance;
+        assert_eq!(l.kernel(2.0), 0.5);
+        let b = LateralLaw::BesselK1 { q: 366.0 };
+        // q K1(qL) → 1/L for qL ≪ 1
+        let x = 100e-9;
+        assert!((b.kernel(x) * x - 1.0).abs() < 1e-8);
+        // Φ' = g above contact, Φ' = g(lc) L/lc below; Φ(lc) = 0
+        for law in [l, b, LateralLaw::BesselK1 { q: 1e7 }] {
+            let lc = 50e-9;
+            assert_eq!(law.potential(lc, lc), 0.0);
+            for &x in &[10e-9, 30e-9, 80e-9, 300e-9] {
+                let hstep = 1e-5 * x;
+                let d = (law.potential(x + hstep, lc) - law.potential(x - hstep, lc)) / (2.0 * hstep);
+                let want = if x < lc { law.kernel(lc) * x / lc } else { law.kernel(x) };
+                assert!((d / want - 1.0).abs() < 1e-7, "{law:?} at {x}: {d} vs {want}");
+            }
+        }
+        assert!(LateralCapillary::paper().with_law(LateralLaw::BesselK1 { q: -1.0 }).is_err());
+        assert!(LateralCapillary::paper().with_max_radius(0.0).is_err());
+    }
+
+    #[test]
+    fn pair_force_regularisation() {
+        let f = LateralCapillary::paper();
+        let (r, qc) = (25e-9, 12.5e-9);
+        let g = 2.0 * PI * 0.07275 * qc * qc;
+        assert!((f.pair_force(qc, qc, 100e-9, r, r) / (g / 100e-9) - 1.0).abs() < 1e-14);
+        // contact value, linear below, zero at zero
+        assert!((f.pair_force(qc, qc, 50e-9, r, r) / (g / 50e-9) - 1.0).abs() < 1e-14);
+        assert!((f.pair_force(qc, qc, 25e-9, r, r) / (0.5 * g / 50e-9) - 1.0).abs() < 1e-14);
+        assert_eq!(f.pair_force(qc, qc, 0.0, r, r), 0.0);
+        // opposite charges repel
+        assert!(f.pair_force(qc, -qc, 100e-9, r, r) < 0.0);
+    }
+}

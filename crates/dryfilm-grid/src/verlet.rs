@@ -1,0 +1,752 @@
+//! Verlet neighbour list with skin, per-pair history keyed by stable ids, and
+//! the fused, deterministic pair-force loop.
+
+use crate::cells::CellGrid;
+use crate::minimg::MinImage;
+use dryfilm_core::{
+    pair_key, Body, Domain, Error, History, PairForce, PairGeom, PairOut, ParticleId, Particles, Result, Vec3,
+};
+use rayon::prelude::*;
+use std::mem::size_of;
+
+/// Smallest number of particles a rayon task handles (gather, rebuild).
+const MIN_PARTICLES_PER_TASK: usize = 1024;
+/// Particles per chunk of the parallel rebuild (fixed: the result does not
+/// depend on it, but keeping it fixed keeps the work split reproducible).
+const BUILD_CHUNK: usize = 512;
+
+/// Statistics of one [`PairList::accumulate`] call.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PairStats {
+    /// Largest overlap ratio over the evaluated pairs: overlap / min(r_i, r_j)
+    /// = −gap / min(r_i, r_j) \[-\] (0 when no evaluated pair overlaps).
+    pub max_overlap_ratio: f64,
+    /// Storage indices (i, j) of that pair (`None` when no evaluated pair
+    /// overlaps); ties go to the pair listed first.
+    pub worst_pair: Option<(usize, usize)>,
+    /// Number of evaluated pairs with gap < 0.
+    pub contacts: usize,
+}
+
+/// Running statistics; merging is associative and commutative (ties broken
+/// by the smaller pair index), so any rayon split gives the same result.
+#[derive(Debug, Clone, Copy, Default)]
+struct StatAcc {
+    max: f64,
+    worst: Option<usize>,
+    contacts: usize,
+}
+
+impl StatAcc {
+    #[inline(always)]
+    fn add(&mut self, k: usize, gap: f64, ri: f64, rj: f64) {
+        if gap < 0.0 {
+            self.contacts += 1;
+            let rmin = ri.min(rj);
+            // divide only when the pair may beat the current maximum (the
+            // margin covers the rounding of the product; the test is exact below)
+            if -gap >= self.max * rmin * (1.0 - 1e-12) {
+                let ratio = -gap / rmin;
+                // ties go to the smaller pair index whatever the visiting order
+                if ratio > self.max || (ratio == self.max && ratio > 0.0 && self.worst.is_some_and(|w| k < w)) {
+                    self.max = ratio;
+                    self.worst = Some(k);
+                }
+            }
+        }
+    }
+    fn merge(a: Self, b: Self) -> Self {
+        let pick_b = match (a.worst, b.worst) {
+            (_, None) => false,
+            (None, Some(_)) => true,
+            (Some(ka), Some(kb)) => b.max > a.max || (b.max == a.max && kb < ka),
+        };
+        let (max, worst) = if pick_b { (b.max, b.worst) } else { (a.max, a.worst) };
+        Self { max, worst, contacts: a.contacts + b.contacts }
+    }
+}
+
+/// State of the last successful build.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Built {
+    /// Cutoff the list was built for (bitwise compared) \[m\].
+    cutoff: f64,
+    /// Particle count.
+    n: usize,
+    /// The box.
+    domain: Domain,
+}
+
+/// Verlet neighbour list with a skin, per-pair histories and the fused pair loop.
+///
+/// # Pairs and orientation
+///
+/// A pair is listed once, as storage indices `(i, j)` where `i` is the
+/// particle with the **smaller stable id**: laws always see a pair from the
+/// same side, so an orientation-dependent history (a tangential spring)
+/// keeps its meaning when storage is reordered. Pairs are sorted by
+/// `(min(i, j), max(i, j))`.
+///
+/// # Rebuild rule
+///
+/// [`update`](Self::update) rebuilds when a particle moved more than
+/// `skin / 2` (minimum image) since the last build, when the cutoff, the
+/// particle count, the domain or the storage order (ids) changed, or after
+/// [`invalidate`](Self::invalidate). The list radius of a pair is
+/// `r_i + r_j + max(cutoff, 0) + skin`, so every pair whose gap can reach
+/// `cutoff` before the next rebuild is listed.
+///
+/// # Determinism
+///
+/// [`accumulate`](Self::accumulate) adds each particle's pair terms one by
+/// one onto its force and torque in **decreasing** order of the pair's
+/// `(min(i, j), max(i, j))` key, i.e. exactly what a sequential scatter over
+/// the sorted pairs in reverse does. The parallel path reproduces that
+/// sequence: particles are cut into contiguous chunks; a task evaluates the
+/// pairs whose smaller index lies in its chunk (in reverse order), adds terms
+/// for its own particles directly and buffers terms for later chunks; a
+/// second parallel pass adds the buffered terms chunk by chunk, latest
+/// source chunk first. Pairs beyond the cutoff add nothing, so the result
+/// depends only on the pairs within the cutoff — not on the thread count,
+/// not on serial vs parallel, not on how long ago the list was built: it is
+/// bit-identical for any rayon pool and after a checkpoint restart that
+/// restores storage order and histories. (Storage order matters: sort with
+/// [`spatial_order`](crate::spatial_order) at deterministic times.)
+///
+/// # Histories
+///
+/// One `H` per listed pair, `Default` on first touch, reset to `Default`
+/// whenever the pair's gap exceeds the law's cutoff, carried across rebuilds
+/// and storage reordering by the pair's stable-id key
+/// ([`dryfilm_core::pair_key`]); histories of pairs that leave the list are
+/// dropped. A zero-sized `H` (stateless laws) stores and copies nothing.
+#[derive(Debug, Clone)]
+pub struct PairList<H: History> {
+    skin: f64,
+    built: Option<Built>,
+    invalid: bool,
+    /// Listed pairs (i, j) as storage indices, i = smaller stable id.
+    pairs: Vec<[u32; 2]>,
+    /// History per listed pair.
+    hist: Vec<H>,
+    /// Histories set by `set_histories` whose pairs are not (yet) listed, sorted by key.
+    pending: Vec<(u64, H)>,
+    /// Positions at the last build \[m\].
+    ref_pos: Vec<Vec3>,
+    /// Storage-order ids at the last build.
+    ref_ids: Vec<ParticleId>,
+    /// `row_start[p]` = number of pairs whose smaller storage index is below `p` (n + 1 entries).
+    row_start: Vec<u32>,
+    /// Per-chunk buffers of terms for particles of later chunks (parallel path).
+    scratch: Vec<ChunkScratch>,
+    rebuilds: u64,
+    parallel_build: bool,
+    grid: CellGrid,
+}
+
+/// Read-only particle arrays used by the pair kernel.
+struct View<'a> {
+    pos: &'a [Vec3],
+    vel: &'a [Vec3],
+    omega: &'a [Vec3],
+    radius: &'a [f64],
+    mass: &'a [f64],
+    species: &'a [u16],
+}
+
+impl<'a> View<'a> {
+    fn new(p: &'a Particles) -> Self {
+        Self { pos: p.pos(), vel: p.vel(), omega: p.omega(), radius: p.radius(), mass: p.mass(), species: p.species() }
+    }
+    #[inline(always)]
+    fn body(&self, i: usize) -> Body {
+        Body {
+            radius: self.radius[i],
+            mass: self.mass[i],
+            vel: self.vel[i],
+            omega: self.omega[i],
+            species: self.species[i],
+        }
+    }
+}
+
+/// Cheap reject without a square root: false only when the pair's gap
+/// certainly exceeds `cutoff` (the margin is far above rounding; the exact
+/// test on the geometry's gap follows in [`eval_pair`]). Branch-free.
+#[inline(always)]
+fn may_interact(cutoff: f64, mi: &MinImage, v: &View<'_>, pair: [u32; 2]) -> bool {
+    let (a, b) = (pair[0] as usize, pair[1] as usize);
+    let d = mi.apply(v.pos[b] - v.pos[a]);
+    let (ra, rb) = (v.radius[a], v.radius[b]);
+    let s = ra + rb + cutoff + 1e-9 * (ra + rb + cutoff.abs());
+    (s >= 0.0) & (d.length_squared() <= s * s)
+}
+
+/// Evaluates one pair: `Some((out, gap))` when its gap is within the cutoff,
+/// else resets the history and returns `None`.
+#[inline(always)]
+fn eval_pair<P: PairForce>(
+    law: &P,
+    cutoff: f64,
+    mi: &MinImage,
+    v: &View<'_>,
+    pair: [u32; 2],
+    h: &mut P::History,
+    dt: f64,
+) -> Option<(PairOut, f64)> {
+    let (a, b) = (pair[0] as usize, pair[1] as usize);
+    let d = mi.apply(v.pos[b] - v.pos[a]);
+    let g = PairGeom::new(d, v.body(a), v.body(b));
+    if g.gap <= cutoff {
+        return Some((law.eval(&g, h, dt), g.gap));
+    }
+    *h = P::History::default();
+    None
+}
+
+/// A pair term for a particle outside the chunk that evaluated the pair.
+#[derive(Debug, Clone, Copy)]
+struct CrossTerm {
+    q: u32,
+    force: Vec3,
+    torque: Vec3,
+}
+
+/// Cross terms produced by one chunk, bucketed by target chunk (in
+/// generation order, i.e. decreasing pair index).
+#[derive(Debug, Clone, Default)]
+struct ChunkScratch {
+    buckets: Vec<Vec<CrossTerm>>,
+    /// Indices (within the chunk) of the pairs that passed the cheap test.
+    candidates: Vec<u32>,
+}
+
+/// Everything the pair kernel reads.
+struct Ctx<'a, P: PairForce> {
+    law: &'a P,
+    cutoff: f64,
+    mi: MinImage,
+    v: View<'a>,
+    dt: f64,
+    pairs: &'a [[u32; 2]],
+    row_start: &'a [u32],
+    /// Particles per chunk.
+    chunk: usize,
+    n: usize,
+}
+
+/// Evaluates the pairs of chunks `c0..c1` (pairs whose smaller storage index
+/// lies in those chunks), splitting the range in two with `rayon::join`.
+/// `hist`, `force`, `torque` and `scratch` are the slices of those chunks.
+fn run_chunks<P: PairForce>(
+    ctx: &Ctx<'_, P>,
+    c0: usize,
+    c1: usize,
+    hist: &mut [P::History],
+    force: &mut [Vec3],
+    torque: &mut [Vec3],
+    scratch: &mut [ChunkScratch],
+) -> StatAcc {
+    if c1 - c0 <= 1 {
+        return chunk_kernel(ctx, c0, hist, force, torque, &mut scratch[0]);
+    }
+    let cm = (c0 + c1) / 2;
+    let row = |c: usize| ctx.row_start[(c * ctx.chunk).min(ctx.n)] as usize;
+    let (h0, h1) = hist.split_at_mut(row(cm) - row(c0));
+    let (f0, f1) = force.split_at_mut((cm - c0) * ctx.chunk);
+    let (t0, t1) = torque.split_at_mut((cm - c0) * ctx.chunk);
+    let (s0, s1) = scratch.split_at_mut(cm - c0);
+    let (a, b) = rayon::join(|| run_chunks(ctx, c0, cm, h0, f0, t0, s0), || run_chunks(ctx, cm, c1, h1, f1, t1, s1));
+    StatAcc::merge(a, b)
+}
+
+/// The pair loop of one chunk, in decreasing pair order: terms for the
+/// chunk's own particles are added directly, terms for later chunks are
+/// buffered in `scratch`.
+#[inline]
+fn chunk_kernel<P: PairForce>(
+    ctx: &Ctx<'_, P>,
+    c: usize,
+    hist: &mut [P::History],
+    force: &mut [Vec3],
+    torque: &mut [Vec3],
+    scratch: &mut ChunkScratch,
+) -> StatAcc {
+    let s = c * ctx.chunk;
+    let e = (s + ctx.chunk).min(ctx.n);
+    let k0 = ctx.row_start[s] as usize;
+    let pairs = &ctx.pairs[k0..ctx.row_start[e] as usize];
+    for b in &mut scratch.buckets {
+        b.clear();
+    }
+    // pass 1: indices of the pairs that may be within the cutoff, compacted
+    // without data-dependent branches (a mispredicted branch per pair costs
+    // more than the whole test)
+    let cand = &mut scratch.candidates;
+    if cand.len() < pairs.len() {
+        cand.resize(pairs.len(), 0);
+    }
+    let mut m = 0;
+    for (li, pair) in pairs.iter().enumerate() {
+        cand[m] = li as u32;
+        m += may_interact(ctx.cutoff, &ctx.mi, &ctx.v, *pair) as usize;
+    }
+    // pass 2, in decreasing pair order: evaluate, reset the skipped histories
+    let keep_hist = size_of::<P::History>() != 0;
+    let mut st = StatAcc::default();
+    let mut next = pairs.len();
+    for &li in cand[..m].iter().rev() {
+        let li = li as usize;
+        if keep_hist {
+            hist[li + 1..next].fill(P::History::default());
+        }
+        next = li;
+        let pair = pairs[li];
+        if let Some((o, gap)) = eval_pair(ctx.law, ctx.cutoff, &ctx.mi, &ctx.v, pair, &mut hist[li], ctx.dt) {
+            let (a, b) = (pair[0] as usize, pair[1] as usize);
+            st.add(k0 + li, gap, ctx.v.radius[a], ctx.v.radius[b]);
+            for (q, f, t) in [(a, o.force, o.torque_i), (b, -o.force, o.torque_j)] {
+                if q >= s && q < e {
+                    force[q - s] += f;
+                    torque[q - s] += t;
+                } else {
+                    scratch.buckets[q / ctx.chunk].push(CrossTerm { q: q as u32, force: f, torque: t });
+                }
+            }
+        }
+    }
+    if keep_hist {
+        hist[..next].fill(P::History::default());
+    }
+    st
+}
+
+impl<H: History> PairList<H> {
+    /// An empty list with Verlet skin `skin` \[m\] (> 0 and finite, else
+    /// [`Error::InvalidParameter`]).
+    pub fn new(skin: f64) -> Result<Self> {
+        dryfilm_core::error::check_positive("Verlet skin [m]", skin)?;
+        Ok(Self {
+            skin,
+            built: None,
+            invalid: true,
+            pairs: Vec::new(),
+            hist: Vec::new(),
+            pending: Vec::new(),
+            ref_pos: Vec::new(),
+            ref_ids: Vec::new(),
+            row_start: Vec::new(),
+            scratch: Vec::new(),
+            rebuilds: 0,
+            parallel_build: true,
+            grid: CellGrid::default(),
+        })
+    }
+
+    /// The Verlet skin \[m\].
+    pub fn skin(&self) -> f64 {
+        self.skin
+    }
+
+    /// Cutoff \[m\] the list was last built for (`None` before the first build).
+    pub fn built_cutoff(&self) -> Option<f64> {
+        self.built.map(|b| b.cutoff)
+    }
+
+    /// Whether rebuilds search for pairs in parallel on the ambient rayon pool
+    /// (default `true`; the list is the same either way).
+    pub fn set_parallel_build(&mut self, parallel: bool) {
+        self.parallel_build = parallel;
+    }
+
+    /// Makes the list valid for pair laws of surface-gap cutoff `cutoff` \[m\]
+    /// (`f64::NEG_INFINITY` = no pair forces: empty list, no work).
+    ///
+    /// Rebuilds when any particle moved more than `skin / 2` since the last
+    /// build (minimum-image displacement), when the cutoff (bitwise), particle
+    /// count, domain or storage order (ids) changed, or after
+    /// [`invalidate`](Self::invalidate). Returns `Ok(true)` when it rebuilt.
+    ///
+    /// Errors: `cutoff` NaN or +∞ ([`Error::InvalidParameter`] named `pair cutoff [m]`);
+    /// the largest list radius `2 r_max + max(cutoff, 0) + skin` above half the
+    /// shortest period ([`Error::InvalidParameter`] naming the list radius);
+    /// non-finite positions. After an error the list stays invalid (the next
+    /// call retries).
+    pub fn update(&mut self, particles: &Particles, domain: &Domain, cutoff: f64) -> Result<bool> {
+        if cutoff.is_nan() || cutoff == f64::INFINITY {
+            return Err(Error::invalid("pair cutoff [m]", cutoff, "finite, or -inf for no pair forces"));
+        }
+        if cutoff == f64::NEG_INFINITY {
+            if !self.invalid && self.built.is_some_and(|b| b.cutoff == f64::NEG_INFINITY) {
+                return Ok(false);
+            }
+            self.pairs.clear();
+            self.hist.clear();
+            self.pending.clear();
+            self.row_start.clear();
+            self.ref_pos.clear();
+            self.ref_ids.clear();
+            self.built = Some(Built { cutoff, n: particles.len(), domain: *domain });
+            self.invalid = false;
+            self.rebuilds += 1;
+            return Ok(true);
+        }
+        if !self.needs_rebuild(particles, domain, cutoff) {
+            return Ok(false);
+        }
+        self.invalid = true;
+        self.rebuild(particles, domain, cutoff)?;
+        Ok(true)
+    }
+
+    fn needs_rebuild(&self, particles: &Particles, domain: &Domain, cutoff: f64) -> bool {
+        let Some(b) = self.built else { return true };
+        if self.invalid
+            || b.cutoff.to_bits() != cutoff.to_bits()
+            || b.n != particles.len()
+            || b.domain != *domain
+            || self.ref_ids.as_slice() != particles.ids()
+        {
+            return true;
+        }
+        let mi = MinImage::new(domain);
+        let lim2 = 0.25 * self.skin * self.skin;
+        let mut far = false;
+        for (p, r) in particles.pos().iter().zip(&self.ref_pos) {
+            // NaN counts as far
+            let d2 = mi.apply(*p - *r).length_squared();
+            far |= d2 > lim2 || d2.is_nan();
+        }
+        far
+    }
+
+    /// Forces a rebuild at the next [`update`](Self::update) (call after
+    /// storage reordering; `update` also notices changed ids by itself).
+    pub fn invalidate(&mut self) {
+        self.invalid = true;
+    }
+
+    fn rebuild(&mut self, particles: &Particles, domain: &Domain, cutoff: f64) -> Result<()> {
+        let n = particles.len();
+        let lcut = cutoff.max(0.0);
+        let rmax = particles.max_radius();
+        let rc = 2.0 * rmax + lcut + self.skin;
+        let half = 0.5 * domain.lx().min(domain.ly()).min(domain.lz().unwrap_or(f64::INFINITY));
+        if rc > half || rc.is_nan() {
+            return Err(Error::invalid(
+                "Verlet list radius 2 r_max + max(cutoff, 0) + skin [m]",
+                rc,
+                "<= half the shortest box period (enlarge the box, or reduce the skin or the cutoff)",
+            ));
+        }
+        if n > u32::MAX as usize / 2 {
+            return Err(Error::Inconsistent(format!("{n} particles: the pair list holds at most 2^31 - 1")));
+        }
+        self.grid.rebuild(particles, domain, rc)?;
+
+        // candidate search: particle chunks in storage order, concatenated in order
+        let new_pairs = {
+            let grid = &self.grid;
+            let mi = MinImage::new(domain);
+            let pos = particles.pos();
+            let rad = particles.radius();
+            let ids = particles.ids();
+            let extra = lcut + self.skin;
+            let chunk = |c: usize| -> Vec<[u32; 2]> {
+                let lo = c * BUILD_CHUNK;
+                let hi = (lo + BUILD_CHUNK).min(n);
+                let mut v = Vec::with_capacity((hi - lo) * 8);
+                let mut partners: Vec<u32> = Vec::with_capacity(32);
+                for i in lo..hi {
+                    let xi = pos[i];
+                    let ri = rad[i] + extra;
+                    let cell = grid.coords(grid.cell_of[i] as usize);
+                    partners.clear();
+                    grid.for_each_candidate(cell, (1, 1, 1), |t| {
+                        let j = grid.items[t];
+                        if j as usize > i {
+                            let rl = ri + rad[j as usize];
+                            if mi.apply(grid.sorted_pos[t] - xi).length_squared() <= rl * rl {
+                                partners.push(j);
+                            }
+                        }
+                    });
+                    partners.sort_unstable();
+                    for &j in &partners {
+                        let (a, b) = if ids[i] < ids[j as usize] { (i as u32, j) } else { (j, i as u32) };
+                        v.push([a, b]);
+                    }
+                }
+                v
+            };
+            let nchunks = n.div_ceil(BUILD_CHUNK);
+            let parts: Vec<Vec<[u32; 2]>> = if self.parallel_build && n >= 2 * MIN_PARTICLES_PER_TASK {
+                (0..nchunks).into_par_iter().map(chunk).collect()
+            } else {
+                (0..nchunks).map(chunk).collect()
+            };
+            let total = parts.iter().map(Vec::len).sum();
+            let mut all = Vec::with_capacity(total);
+            for p in parts {
+                all.extend_from_slice(&p);
+            }
+            all
+        };
+
+        let new_hist = self.transfer_histories(&new_pairs, particles.ids());
+        self.pairs = new_pairs;
+        self.hist = new_hist;
+        self.ref_pos.clear();
+        self.ref_pos.extend_from_slice(particles.pos());
+        self.ref_ids.clear();
+        self.ref_ids.extend_from_slice(particles.ids());
+        self.built = Some(Built { cutoff, n, domain: *domain });
+        self.row_start.clear();
+        self.row_start.resize(n + 1, 0);
+        for p in &self.pairs {
+            self.row_start[p[0].min(p[1]) as usize + 1] += 1;
+        }
+        for i in 0..n {
+            self.row_start[i + 1] += self.row_start[i];
+        }
+        self.invalid = false;
+        self.rebuilds += 1;
+        Ok(())
+    }
+
+    /// Histories for `new_pairs` (storage indices in the current order, whose
+    /// ids are `ids`), taken from the current list and the pending set by key.
+    fn transfer_histories(&mut self, new_pairs: &[[u32; 2]], ids: &[ParticleId]) -> Vec<H> {
+        let mut out = vec![H::default(); new_pairs.len()];
+        if size_of::<H>() == 0 {
+            self.pending.clear();
+            return out;
+        }
+        let sort_key = |p: &[u32; 2]| (p[0].min(p[1]), p[0].max(p[1]));
+        if self.pending.is_empty() && self.ref_ids.as_slice() == ids {
+            // same storage order: both lists are sorted by (min, max) index → merge
+            let mut k_old = 0;
+            for (k, p) in new_pairs.iter().enumerate() {
+                let key = sort_key(p);
+                while k_old < self.pairs.len() && sort_key(&self.pairs[k_old]) < key {
+                    k_old += 1;
+                }
+                if k_old < self.pairs.len() && sort_key(&self.pairs[k_old]) == key {
+                    out[k] = self.hist[k_old];
+                }
+            }
+        } else {
+            // by stable-id key
+            let mut old: Vec<(u64, H)> = self
+                .pairs
+                .iter()
+                .zip(&self.hist)
+                .filter(|(_, h)| **h != H::default())
+                .map(|(p, h)| (pair_key(self.ref_ids[p[0] as usize], self.ref_ids[p[1] as usize]), *h))
+                .collect();
+            old.append(&mut self.pending);
+            old.sort_unstable_by_key(|e| e.0);
+            if !old.is_empty() {
+                for (k, p) in new_pairs.iter().enumerate() {
+                    let key = pair_key(ids[p[0] as usize], ids[p[1] as usize]);
+                    if let Ok(ix) = old.binary_search_by_key(&key, |e| e.0) {
+                        out[k] = old[ix].1;
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    fn valid_for(&self, n: usize, domain: &Domain, cutoff: f64) -> bool {
+        match self.built {
+            Some(b) => !self.invalid && b.n == n && b.domain == *domain && b.cutoff.is_finite() && b.cutoff >= cutoff,
+            None => false,
+        }
+    }
+
+    /// The fused pair loop: evaluates `law` once per listed pair whose current
+    /// gap is `<= law.cutoff()` (geometry `PairGeom::new(min_image(x_j − x_i),
+    /// body_i, body_j)`, `i` the smaller stable id) with the pair's history and
+    /// step `dt` \[s\]; resets the history of every listed pair beyond the cutoff;
+    /// **adds** forces \[N\] and torques \[N m\] into `force` / `torque` (storage
+    /// indexed): i gets `out.force` and `out.torque_i`, j gets `−out.force` and
+    /// `out.torque_j`.
+    ///
+    /// With `parallel`, the work runs on the ambient rayon pool in chunks of at
+    /// least 1024 particles (about four per thread); the result is
+    /// bit-identical to the serial path and independent of the thread count
+    /// (see the type's docs). The parallel path scales best when storage is
+    /// spatially sorted ([`spatial_order`](crate::spatial_order)): only pairs
+    /// that straddle chunks are buffered.
+    ///
+    /// Call [`update`](Self::update) first in every step. If the list was not
+    /// built for these particles (count), this domain, or a cutoff at least
+    /// `law.cutoff()`, it rebuilds first; if that fails, nothing is added and
+    /// the statistics are empty. An inactive law (or cutoff −∞) adds nothing
+    /// and resets all histories.
+    ///
+    /// # Panics
+    ///
+    /// If `force` or `torque` is shorter than the number of particles.
+    #[allow(clippy::too_many_arguments)]
+    pub fn accumulate<P: PairForce<History = H>>(
+        &mut self,
+        law: &P,
+        particles: &Particles,
+        domain: &Domain,
+        dt: f64,
+        force: &mut [Vec3],
+        torque: &mut [Vec3],
+        parallel: bool,
+    ) -> PairStats {
+        let n = particles.len();
+        assert!(
+            force.len() >= n && torque.len() >= n,
+            "force/torque buffers ({}, {}) shorter than the particle count {n}",
+            force.len(),
+            torque.len()
+        );
+        let cutoff = law.cutoff();
+        if !law.active() || cutoff.is_nan() || cutoff == f64::NEG_INFINITY {
+            if size_of::<H>() != 0 {
+                self.hist.fill(H::default());
+            }
+            return PairStats::default();
+        }
+        if !self.valid_for(n, domain, cutoff) && self.update(particles, domain, cutoff).is_err() {
+            return PairStats::default();
+        }
+        if self.pairs.is_empty() {
+            return PairStats::default();
+        }
+        let chunk = if parallel {
+            let threads = rayon::current_num_threads().clamp(1, 64);
+            n.div_ceil(4 * threads).max(MIN_PARTICLES_PER_TASK)
+        } else {
+            n
+        };
+        let nchunks = n.div_ceil(chunk);
+        if self.scratch.len() < nchunks {
+            self.scratch.resize_with(nchunks, ChunkScratch::default);
+        }
+        for sc in &mut self.scratch[..nchunks] {
+            if sc.buckets.len() < nchunks {
+                sc.buckets.resize_with(nchunks, Vec::new);
+            }
+        }
+        let ctx = Ctx {
+            law,
+            cutoff,
+            mi: MinImage::new(domain),
+            v: View::new(particles),
+            dt,
+            pairs: &self.pairs,
+            row_start: &self.row_start,
+            chunk,
+            n,
+        };
+        let (force, torque) = (&mut force[..n], &mut torque[..n]);
+        let st = run_chunks(&ctx, 0, nchunks, &mut self.hist, force, torque, &mut self.scratch[..nchunks]);
+        if nchunks > 1 {
+            // terms for particles of later chunks, in decreasing pair order
+            let scratch = &self.scratch[..nchunks];
+            force.par_chunks_mut(chunk).zip(torque.par_chunks_mut(chunk)).enumerate().for_each(|(d, (f, t))| {
+                let s = d * chunk;
+                for sc in scratch[..d].iter().rev() {
+                    for term in &sc.buckets[d] {
+                        let q = term.q as usize - s;
+                        f[q] += term.force;
+                        t[q] += term.torque;
+                    }
+                }
+            });
+        }
+        PairStats {
+            max_overlap_ratio: st.max,
+            worst_pair: st.worst.map(|k| (self.pairs[k][0] as usize, self.pairs[k][1] as usize)),
+            contacts: st.contacts,
+        }
+    }
+
+    /// Number of listed pairs.
+    pub fn num_pairs(&self) -> usize {
+        self.pairs.len()
+    }
+
+    /// Number of rebuilds so far (including the first build).
+    pub fn rebuilds(&self) -> u64 {
+        self.rebuilds
+    }
+
+    /// History of the pair with stable ids `a` and `b` (either order): the
+    /// stored value for a listed pair (`Default` when untouched or reset),
+    /// or a pending value from [`set_histories`](Self::set_histories) not yet
+    /// attached; `None` otherwise. O(number of pairs).
+    pub fn history(&self, a: ParticleId, b: ParticleId) -> Option<&H> {
+        let key = pair_key(a, b);
+        if let Some(k) =
+            self.pairs.iter().position(|p| pair_key(self.ref_ids[p[0] as usize], self.ref_ids[p[1] as usize]) == key)
+        {
+            return Some(&self.hist[k]);
+        }
+        self.pending.binary_search_by_key(&key, |e| e.0).ok().map(|ix| &self.pending[ix].1)
+    }
+
+    /// All stored non-default histories as `(pair_key, H)`, sorted by key (for
+    /// checkpoints). Empty for zero-sized histories.
+    pub fn histories(&self) -> Vec<(u64, H)> {
+        let mut v: Vec<(u64, H)> = self
+            .pairs
+            .iter()
+            .zip(&self.hist)
+            .filter(|(_, h)| **h != H::default())
+            .map(|(p, h)| (pair_key(self.ref_ids[p[0] as usize], self.ref_ids[p[1] as usize]), *h))
+            .collect();
+        v.extend(self.pending.iter().copied());
+        v.sort_unstable_by_key(|e| e.0);
+        v
+    }
+
+    /// Replaces all histories by `h` (`(pair_key, H)`, any order; for a repeated
+    /// key the last entry wins; `Default` entries are ignored). Entries for
+    /// listed pairs are attached now, the others at the next rebuild (and
+    /// dropped then if their pair is still not listed).
+    pub fn set_histories(&mut self, h: &[(u64, H)]) {
+        if size_of::<H>() == 0 {
+            return;
+        }
+        let mut v: Vec<(u64, H)> = h.iter().copied().filter(|e| e.1 != H::default()).collect();
+        v.sort_by_key(|e| e.0); // stable: equal keys keep input order
+        let mut dedup: Vec<(u64, H)> = Vec::with_capacity(v.len());
+        for e in v {
+            match dedup.last_mut() {
+                Some(last) if last.0 == e.0 => *last = e,
+                _ => dedup.push(e),
+            }
+        }
+        let mut used = vec![false; dedup.len()];
+        for (p, hk) in self.pairs.iter().zip(self.hist.iter_mut()) {
+            let key = pair_key(self.ref_ids[p[0] as usize], self.ref_ids[p[1] as usize]);
+            match dedup.binary_search_by_key(&key, |e| e.0) {
+                Ok(ix) => {
+                    *hk = dedup[ix].1;
+                    used[ix] = true;
+                }
+                Err(_) => *hk = H::default(),
+            }
+        }
+        self.pending = dedup.into_iter().zip(used).filter(|(_, u)| !u).map(|(e, _)| e).collect();
+    }
+
+    /// Listed pairs as storage indices `(i, j)`, `i != j`, each unordered pair
+    /// once (`i` the smaller stable id), sorted by `(min(i, j), max(i, j))`.
+    pub fn pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.pairs.iter().map(|p| (p[0] as usize, p[1] as usize))
+    }
+
+    /// The cell grid of the last build (cells at least the largest list radius).
+    pub fn grid(&self) -> &CellGrid {
+        &self.grid
+    }
+}

@@ -1,0 +1,147 @@
+//! Drag and noise settings (the thermostat) shared by all schemes.
+
+use dryfilm_core::error::check_positive;
+use dryfilm_core::{Result, Solvent};
+
+/// Stokes drag and Brownian noise settings shared by all schemes.
+///
+/// * translational drag −ξv with ξ = 6πμr when `drag`;
+/// * Brownian force with ⟨R_a R_b⟩ = 2ξk_BT δ_ab δ(t−t') when `brownian`
+///   (fluctuation–dissipation: noise requires drag, see [`Langevin::validate`]);
+/// * with `rotational`, the rotational drag −ζω, ζ = 8πμr³ (when `drag`) and
+///   the matching rotational noise (when `brownian`). Off in the paper.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Langevin {
+    /// The liquid: viscosity μ [Pa s] and temperature T \[K\].
+    pub solvent: Solvent,
+    /// Brownian noise on.
+    pub brownian: bool,
+    /// Translational Stokes drag on.
+    pub drag: bool,
+    /// Rotational drag 8πμr³ and rotational noise on (off in the paper).
+    pub rotational: bool,
+}
+
+impl Langevin {
+    /// Drag and Brownian noise on, rotational drag/noise off, in `solvent`.
+    pub const fn new(solvent: Solvent) -> Self {
+        Self { solvent, brownian: true, drag: true, rotational: false }
+    }
+
+    /// The paper's thermostat: water at 20 °C (μ = 1.0e-3 Pa s, T = 293.15 K),
+    /// translational drag and noise, no rotational drag.
+    pub const fn paper() -> Self {
+        Self::new(Solvent::water_20c())
+    }
+
+    /// The recommended thermostat: as [`Langevin::paper`] plus rotational
+    /// drag and noise (ω then thermalises at kT/I instead of being kicked
+    /// without dissipation by contact torques).
+    pub const fn recommended() -> Self {
+        Self { rotational: true, ..Self::paper() }
+    }
+
+    /// No drag and no noise: plain Newtonian dynamics.
+    pub const fn none() -> Self {
+        Self { solvent: Solvent::water_20c(), brownian: false, drag: false, rotational: false }
+    }
+
+    /// The same settings with the noise switched off (deterministic damped dynamics).
+    pub const fn without_noise(self) -> Self {
+        Self { brownian: false, ..self }
+    }
+
+    /// Checks the settings: the solvent's viscosity [Pa s] and temperature \[K\]
+    /// must be > 0 and finite when drag or noise is on, and noise requires
+    /// drag (without drag the fluctuation–dissipation balance is broken and
+    /// the noise amplitude √(2ξkT) would be zero anyway).
+    pub fn validate(&self) -> Result<()> {
+        if self.drag || self.brownian {
+            check_positive("solvent viscosity [Pa s]", self.solvent.viscosity)?;
+            check_positive("solvent temperature [K]", self.solvent.temperature)?;
+        }
+        if self.brownian && !self.drag {
+            return Err(dryfilm_core::Error::Inconsistent(
+                "Langevin: Brownian noise requires drag (fluctuation-dissipation); set drag = true or brownian = false"
+                    .into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Translational drag coefficient in use for a sphere of radius `r` \[m\]:
+    /// 6πμr when `drag`, else 0 [kg/s].
+    #[inline]
+    pub fn xi(&self, r: f64) -> f64 {
+        if self.drag {
+            self.solvent.stokes_drag(r)
+        } else {
+            0.0
+        }
+    }
+
+    /// Rotational drag coefficient in use for a sphere of radius `r` \[m\]:
+    /// 8πμr³ when `drag` and `rotational`, else 0 [N m s].
+    #[inline]
+    pub fn zeta(&self, r: f64) -> f64 {
+        if self.drag && self.rotational {
+            self.solvent.rotational_drag(r)
+        } else {
+            0.0
+        }
+    }
+
+    /// Thermal energy used by the noise, k_B T when `brownian`, else 0 \[J\].
+    #[inline]
+    pub fn noise_kt(&self) -> f64 {
+        if self.brownian {
+            self.solvent.kt()
+        } else {
+            0.0
+        }
+    }
+
+    /// True when rotational noise is applied.
+    #[inline]
+    pub fn rotational_noise(&self) -> bool {
+        self.brownian && self.rotational
+    }
+
+    /// Momentum relaxation time τ = m/ξ \[s\] of a sphere of mass `m` \[kg\] and
+    /// radius `r` \[m\] (infinite without drag).
+    pub fn momentum_relaxation_time(&self, m: f64, r: f64) -> f64 {
+        let xi = self.xi(r);
+        if xi > 0.0 {
+            m / xi
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+impl Default for Langevin {
+    /// [`Langevin::paper`].
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn validation() {
+        assert!(Langevin::paper().validate().is_ok());
+        assert!(Langevin::none().validate().is_ok());
+        assert!(Langevin::recommended().validate().is_ok());
+        let bad = Langevin { drag: false, ..Langevin::paper() };
+        assert!(bad.validate().is_err());
+        let bad = Langevin::new(Solvent { viscosity: -1.0, temperature: 300.0 });
+        assert!(bad.validate().is_err());
+        let bad = Langevin::new(Solvent { viscosity: 1e-3, temperature: f64::NAN });
+        assert!(bad.validate().is_err());
+        // without drag or noise the solvent is irrelevant
+        let ok = Langevin { solvent: Solvent { viscosity: -1.0, temperature: 0.0 }, ..Langevin::none() };
+        assert!(ok.validate().is_ok());
+    }
+}

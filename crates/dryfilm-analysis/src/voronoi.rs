@@ -46,8 +46,9 @@ pub const DEGENERATE_EDGE_REL: f64 = 1e-9;
 
 /// Upper bound on the number of periodic images (beyond the `N` originals)
 /// the tessellation builds before it reports the input as too degenerate
-/// (e.g. a box of extreme aspect ratio holding very few points).
-pub const MAX_IMAGES: usize = 1_000_000;
+/// (a box of extreme aspect ratio holding very few points, or a large point
+/// set clustered in a small part of a large box; about 0.5 GB of memory).
+pub const MAX_IMAGES: usize = 2_000_000;
 
 /// A vertex of the planar triangulation: an original point or a periodic image.
 #[derive(Debug, Clone, Copy)]
@@ -207,11 +208,12 @@ impl Tessellation {
         let r_max = spacing * ((ln_n + ln_n.ln()) / std::f64::consts::PI).sqrt();
         let mut w = (2.0 * r_max + 0.5 * spacing).max(3.0 * spacing).min(diag);
         loop {
-            let est = n as f64 * ((lx + 2.0 * w) * (ly + 2.0 * w) / (lx * ly) - 1.0);
-            if est > MAX_IMAGES as f64 {
+            let images = t.count_images(w);
+            if images > MAX_IMAGES {
                 return Err(Error::Inconsistent(format!(
-                    "periodic tessellation of {n} points in a {lx:e} m × {ly:e} m box needs about {est:.0} \
-                     periodic images (more than {MAX_IMAGES}); the box is too elongated for so few points"
+                    "periodic tessellation of {n} points in a {lx:e} m × {ly:e} m box needs {images} periodic \
+                     images (more than {MAX_IMAGES}): the box is too elongated for so few points, or the points \
+                     are clustered in a small part of a large box"
                 )));
             }
             let last = w >= diag;
@@ -226,6 +228,25 @@ impl Tessellation {
             }
             w = (2.0 * w).min(diag);
         }
+    }
+
+    /// Number of periodic images within margin `w` of the box (originals excluded).
+    fn count_images(&self, w: f64) -> usize {
+        let (lx, ly) = (self.lx, self.ly);
+        let range = |x: f64, l: f64| -> usize {
+            // shifts s with -w <= x + s·l <= l + w
+            let lo = ((-w - x) / l).ceil();
+            let hi = ((l + w - x) / l).floor();
+            if hi >= lo {
+                (hi - lo) as usize + 1
+            } else {
+                0
+            }
+        };
+        self.sites
+            .iter()
+            .map(|p| range(p.x, lx).saturating_mul(range(p.y, ly)).saturating_sub(1))
+            .fold(0usize, usize::saturating_add)
     }
 
     /// Triangulates with margin `w`; returns false when the margin was too small.

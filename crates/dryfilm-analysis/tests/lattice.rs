@@ -106,6 +106,15 @@ fn tiny_sets_do_not_panic_and_tile_the_box() {
     let pts: Vec<Vec2> = (0..6).map(|k| Vec2::new(1e-3 * k as f64, 1e-3 * (k % 2) as f64)).collect();
     let t = Tessellation::new(&pts, 10.0, 10.0).unwrap();
     assert_relative_eq!(t.areas().iter().sum::<f64>(), 100.0, max_relative = 1e-12);
+    // an island: 2000 points in one corner (10 % of the area) of an empty box
+    let isl: Vec<Vec2> = (0..2000)
+        .map(|k| Vec2::new(0.3162 * ((k * 37 % 2000) as f64 + 0.5) / 2000.0, 0.3162 * (k as f64 + 0.5) / 2000.0))
+        .collect();
+    let t = Tessellation::new(&isl, 1.0, 1.0).unwrap();
+    assert_relative_eq!(t.areas().iter().sum::<f64>(), 1.0, max_relative = 1e-12);
+    // absurd aspect ratio: a typed error, not a panic or an out-of-memory
+    let e = Tessellation::new(&[Vec2::new(0.5, 0.5)], 1e12, 1.0).unwrap_err();
+    assert!(e.to_string().contains("periodic images"), "{e}");
     // elongated box, few points
     let t = Tessellation::new(&[Vec2::new(1.0, 0.1), Vec2::new(40.0, 0.2)], 100.0, 1.0).unwrap();
     assert_relative_eq!(t.areas().iter().sum::<f64>(), 100.0, max_relative = 1e-12);

@@ -180,7 +180,7 @@ struct Scratch {
 /// `d = min_image(x_j − x_i)` bitwise as [`dryfilm_core::BruteForceQuery`]
 /// does, they are bitwise independent of it (each sphere sums its pairs in
 /// (distance, id) order).
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct LateralCapillary {
     params: CapillaryParams,
     law: LateralLaw,
@@ -188,6 +188,19 @@ pub struct LateralCapillary {
     max_radius: Option<f64>,
     scratch: Scratch,
     stats: LateralStats,
+}
+
+impl std::fmt::Debug for LateralCapillary {
+    /// The parameters and the last statistics (not the scratch buffers).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LateralCapillary")
+            .field("params", &self.params)
+            .field("law", &self.law)
+            .field("screening", &self.screening)
+            .field("max_radius", &self.max_radius)
+            .field("stats", &self.stats)
+            .finish_non_exhaustive()
+    }
 }
 
 impl Default for LateralCapillary {
@@ -304,7 +317,9 @@ impl LateralCapillary {
     /// The spheres visible from sphere `i` (storage index) with their
     /// one-sided β_ij, in order of distance, into `out` (cleared first).
     /// Empty when i does not protrude. Errors on a NaN interface height, an
-    /// index out of range or a bad ring width.
+    /// index out of range or a bad ring width. Recomputes every sphere's
+    /// charge, so a call costs O(N) plus the search (a diagnostic, not for
+    /// hot loops).
     pub fn visible_from<Q: NeighbourQuery>(
         &mut self,
         sys: &SystemView<'_>,

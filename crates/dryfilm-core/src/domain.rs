@@ -9,7 +9,7 @@ use crate::Vec3;
 /// In z it is either bounded below by the substrate plane z = 0 and open
 /// above (the drying film, default), or periodic with period `lz` (bulk
 /// tests; no substrate). Lengths in metres.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Domain {
     lx: f64,
     ly: f64,

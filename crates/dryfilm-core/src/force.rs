@@ -26,6 +26,8 @@ use crate::error::Result;
 use crate::interface::InterfaceState;
 use crate::particles::{ParticleId, Particles};
 use crate::Vec3;
+use serde::de::DeserializeOwned;
+use serde::Serialize;
 use std::fmt::Debug;
 use std::ops::{Add, AddAssign};
 
@@ -177,8 +179,10 @@ pub struct Environment {
 }
 
 /// State a law keeps per pair or per sphere (`()` when stateless: no storage).
-pub trait History: Copy + Default + PartialEq + Debug + Send + Sync + 'static {}
-impl<T: Copy + Default + PartialEq + Debug + Send + Sync + 'static> History for T {}
+///
+/// Serializable so that checkpoints can store it (tuples of histories are).
+pub trait History: Copy + Default + PartialEq + Debug + Send + Sync + Serialize + DeserializeOwned + 'static {}
+impl<T: Copy + Default + PartialEq + Debug + Send + Sync + Serialize + DeserializeOwned + 'static> History for T {}
 
 /// A sphere–sphere force law.
 pub trait PairForce: Send + Sync {

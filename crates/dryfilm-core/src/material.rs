@@ -7,7 +7,7 @@ use crate::units::{celsius, BOLTZMANN};
 ///
 /// The defaults ([`Material::silica`]) are an assumption: the paper does not
 /// state the particle material (see docs/physics.md).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Material {
     /// Mass density ρ [kg/m³].
     pub density: f64,
@@ -61,7 +61,7 @@ impl Default for Material {
 }
 
 /// The liquid the spheres are suspended in.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Solvent {
     /// Dynamic viscosity μ [Pa s].
     pub viscosity: f64,

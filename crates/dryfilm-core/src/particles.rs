@@ -16,7 +16,7 @@ pub type ParticleId = u32;
 ///
 /// Units: positions [m], velocities [m/s], angular velocities [rad/s],
 /// radii [m], masses [kg], moments of inertia [kg m²].
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Particles {
     pos: Vec<Vec3>,
     vel: Vec<Vec3>,

@@ -177,7 +177,7 @@ impl CellGrid {
     /// Builds the cell list with cells at least `cell_size` \[m\] wide.
     ///
     /// Errors if `cell_size` is not positive and finite, if a position is not
-    /// finite, or if there are more than `u32::MAX` particles.
+    /// finite, or if there are 2^31 particles or more.
     pub fn build(particles: &Particles, domain: &Domain, cell_size: f64) -> Result<Self> {
         let mut g = Self::default();
         g.rebuild(particles, domain, cell_size)?;
@@ -206,7 +206,7 @@ impl CellGrid {
         let cap = 8 * n + 1024;
         let mut ax = Axis::periodic(domain.lx(), cs, cap);
         let mut ay = Axis::periodic(domain.ly(), cs, cap);
-        if ax.n * ay.n > cap {
+        if ax.n as f64 * ay.n as f64 > cap as f64 {
             // coarsen x and y together (larger cells are always valid)
             let s = (cap as f64 / (ax.n as f64 * ay.n as f64)).sqrt();
             ax = Axis::periodic_n(domain.lx(), ((ax.n as f64 * s).floor() as usize).max(1));
@@ -244,7 +244,7 @@ impl CellGrid {
         self.items.resize(n, 0);
         self.sorted_pos.clear();
         self.sorted_pos.resize(n, Vec3::ZERO);
-        // use the first ncell entries of a scratch cursor: reuse cell_start shifted
+        // next free slot of each cell
         let mut cursor: Vec<u32> = self.cell_start[..ncell].to_vec();
         for (i, &c) in self.cell_of.iter().enumerate() {
             let slot = &mut cursor[c as usize];
@@ -358,9 +358,13 @@ impl CellGrid {
 ///   norm `k`, the offsets taken modulo the periods so every column, hence
 ///   every particle, is in exactly one ring. With `w =` [`CellGrid::ring_width`]
 ///   a particle in ring `k` is at least `(k − 1) w` away horizontally and every
-///   particle within horizontal distance `k w` is in rings `0..=k`. Returns
-///   `false` (calling nothing) once ring `k` has no columns (k beyond half the
-///   cells across in both x and y).
+///   particle within horizontal distance `k w` is in rings `0..=k`; it is
+///   also at most `(k + 1) √2` cell widths away. Returns `false` (calling
+///   nothing) once ring `k` has no columns (k beyond half the cells across in
+///   both x and y), so `while q.for_each_in_ring(i, k, f) { k += 1 }` visits
+///   every other particle exactly once. Build the grid with `cell_size` equal
+///   to the ring width wanted (for the lateral capillary force, about one
+///   diameter).
 ///
 /// When `particles` does not have as many particles as the grid was built
 /// from, or `i` is out of range, queries find nothing (and rings return `false`).

@@ -23,6 +23,9 @@ struct Scene {
     across: [f64; 3],
     zspan: f64,
     outlier: bool,
+    /// Crowd the particles into a 3 × 3 list-radius patch (with huge boxes
+    /// this exercises the coarsened x–y grid and few hashed z layers).
+    cluster: bool,
 }
 
 fn scene() -> impl Strategy<Value = Scene> {
@@ -33,11 +36,15 @@ fn scene() -> impl Strategy<Value = Scene> {
         1.0f64..3.0,
         0.02f64..1.0,
         prop_oneof![Just(f64::NEG_INFINITY), Just(0.0), -0.3f64..0.0, 0.0f64..1.5],
-        [2.0f64..6.0, 2.0f64..6.0, 2.0f64..6.0],
+        prop_oneof![
+            4 => [2.0f64..6.0, 2.0f64..6.0, 2.0f64..6.0],
+            1 => [30.0f64..80.0, 30.0f64..80.0, 2.0f64..6.0],
+        ],
         0.1f64..30.0,
         prop::bool::weighted(0.2),
+        prop::bool::weighted(0.3),
     )
-        .prop_map(|(seed, n, film, ratio, skin, cutoff, across, zspan, outlier)| Scene {
+        .prop_map(|(seed, n, film, ratio, skin, cutoff, across, zspan, outlier, cluster)| Scene {
             seed,
             n,
             film,
@@ -47,6 +54,7 @@ fn scene() -> impl Strategy<Value = Scene> {
             across,
             zspan,
             outlier,
+            cluster,
         })
 }
 
@@ -57,7 +65,14 @@ impl Scene {
     fn build(&self) -> Config {
         let rc = self.list_radius_max();
         let l = self.across.map(|a| a * rc);
-        config(self.seed, self.n, l, self.film, 1.0, self.ratio, self.zspan * rc, self.outlier)
+        let mut c = config(self.seed, self.n, l, self.film, 1.0, self.ratio, self.zspan * rc, self.outlier);
+        if self.cluster {
+            for x in c.particles.pos_mut() {
+                x.x = x.x.rem_euclid(3.0 * rc) - rc;
+                x.y = x.y.rem_euclid(3.0 * rc) + 5.0 * l[1];
+            }
+        }
+        c
     }
 }
 
@@ -276,4 +291,34 @@ fn keys_of_listed_pairs_are_unique() {
     let keys: HashSet<u64> = list.pairs().map(|(i, j)| pair_key(ids[i], ids[j])).collect();
     assert_eq!(keys.len(), list.num_pairs());
     assert!(list.num_pairs() > 100);
+}
+
+/// A clustered film in a box of 300 × 300 list radii with one sphere far
+/// above: the x–y grid is coarsened and z layers are hashed (down to a
+/// single layer), yet the list is still exact.
+#[test]
+fn coarsened_and_hashed_grid_still_exact() {
+    let n = 60;
+    let rc = 2.0 * 1.5 + 0.3 + 0.2;
+    let mut c = config(17, n, [300.0 * rc, 300.0 * rc, 1.0], true, 1.0, 1.5, 4.0 * rc, true);
+    for x in c.particles.pos_mut() {
+        x.x = x.x.rem_euclid(4.0 * rc);
+        x.y = x.y.rem_euclid(4.0 * rc);
+    }
+    let mut list = PairList::<u32>::new(0.2).unwrap();
+    list.update(&c.particles, &c.domain, 0.3).unwrap();
+    let g = list.grid();
+    let [nx, ny, nz] = g.dims();
+    assert!(nx < 300 && ny < 300, "x–y not coarsened: {nx} × {ny}");
+    assert!(g.z_hashed() && nz <= 2, "z not hashed: {nz}");
+    let set: HashSet<(usize, usize)> = list.pairs().collect();
+    let mut expected = 0;
+    for (a, b, g) in all_pairs(&c.particles, &c.domain) {
+        if g.dist <= g.i.radius + g.j.radius + 0.3 + 0.2 {
+            assert!(set.contains(&(a, b)));
+            expected += 1;
+        }
+    }
+    assert_eq!(expected, list.num_pairs());
+    assert!(expected > 20);
 }

@@ -313,9 +313,10 @@ impl NeighbourQuery for BruteForceQuery<'_> {
         }
     }
     fn for_each_in_ring<F: FnMut(usize, Vec3)>(&self, i: usize, ring: usize, mut f: F) -> bool {
-        let half = 0.5 * self.domain.lx().min(self.domain.ly());
+        // The farthest minimum image lies at half the box diagonal.
+        let reach = 0.5 * self.domain.lx().hypot(self.domain.ly());
         let lo = ring as f64 * self.ring_width;
-        if ring > 0 && lo > half * std::f64::consts::SQRT_2 {
+        if ring > 0 && lo > reach {
             return false;
         }
         let hi = lo + self.ring_width;
@@ -632,6 +633,14 @@ mod tests {
             ring += 1;
         }
         assert_eq!(count, 49);
+        // A long thin box: the far corners are reached too.
+        let d2 = Domain::film(1.0, 20.0).unwrap();
+        let q2 = BruteForceQuery { particles: &p, domain: &d2, ring_width: 0.5 };
+        let (mut count2, mut ring2) = (0, 0);
+        while q2.for_each_in_ring(0, ring2, |_, _| count2 += 1) {
+            ring2 += 1;
+        }
+        assert_eq!(count2, 49);
         let mut within = 0;
         q.for_each_within(0, 3.0, |_, dd| {
             assert!(dd.length() <= 3.0);

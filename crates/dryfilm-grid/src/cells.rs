@@ -163,6 +163,10 @@ pub struct CellGrid {
     pub(crate) items: Vec<u32>,
     /// Positions in `items` order \[m\].
     pub(crate) sorted_pos: Vec<Vec3>,
+    /// Radii in `items` order \[m\].
+    pub(crate) sorted_rad: Vec<f64>,
+    /// Largest number of particles in one cell.
+    pub(crate) max_occ: usize,
     /// Linear cell index of each particle (storage order).
     pub(crate) cell_of: Vec<u32>,
 }
@@ -244,14 +248,19 @@ impl CellGrid {
         self.items.resize(n, 0);
         self.sorted_pos.clear();
         self.sorted_pos.resize(n, Vec3::ZERO);
+        self.sorted_rad.clear();
+        self.sorted_rad.resize(n, 0.0);
+        let rad = particles.radius();
         // next free slot of each cell
         let mut cursor: Vec<u32> = self.cell_start[..ncell].to_vec();
         for (i, &c) in self.cell_of.iter().enumerate() {
             let slot = &mut cursor[c as usize];
             self.items[*slot as usize] = i as u32;
             self.sorted_pos[*slot as usize] = pos[i];
+            self.sorted_rad[*slot as usize] = rad[i];
             *slot += 1;
         }
+        self.max_occ = self.cell_start.windows(2).map(|w| (w[1] - w[0]) as usize).max().unwrap_or(0);
         Ok(())
     }
 
@@ -293,6 +302,10 @@ impl CellGrid {
     pub fn cell_of(&self, i: usize) -> Option<usize> {
         self.cell_of.get(i).map(|&c| c as usize)
     }
+    /// Largest number of particles in one cell.
+    pub fn max_occupancy(&self) -> usize {
+        self.max_occ
+    }
     /// Particle storage indices, sorted by cell (storage order within a cell).
     pub fn sorted_indices(&self) -> &[u32] {
         &self.items
@@ -322,6 +335,23 @@ impl CellGrid {
     #[inline]
     pub(crate) fn for_each_candidate<F: FnMut(usize)>(
         &self,
+        c: (usize, usize, usize),
+        k: (usize, usize, usize),
+        mut f: F,
+    ) {
+        self.for_each_range(c, k, |s, e| {
+            for t in s..e {
+                f(t);
+            }
+        });
+    }
+
+    /// Like [`for_each_candidate`](Self::for_each_candidate), but calls
+    /// `f(s, e)` with each non-empty contiguous range `s..e` of `items`
+    /// (consecutive cells of a column).
+    #[inline]
+    pub(crate) fn for_each_range<F: FnMut(usize, usize)>(
+        &self,
         (cx, cy, cz): (usize, usize, usize),
         (kx, ky, kz): (usize, usize, usize),
         mut f: F,
@@ -336,8 +366,8 @@ impl CellGrid {
                         for &z in &zs {
                             if z.0 < z.1 {
                                 let (s, e) = self.range(x, y, z);
-                                for t in s..e {
-                                    f(t);
+                                if s < e {
+                                    f(s, e);
                                 }
                             }
                         }

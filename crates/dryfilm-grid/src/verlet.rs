@@ -11,6 +11,8 @@ use std::mem::size_of;
 
 /// Smallest number of particles a rayon task handles (gather, rebuild).
 const MIN_PARTICLES_PER_TASK: usize = 1024;
+/// Below this many buffered cross-chunk terms the second pass runs serially.
+const MIN_CROSS_PARALLEL: usize = 32_768;
 /// Particles per chunk of the parallel rebuild (fixed: the result does not
 /// depend on it, but keeping it fixed keeps the work split reproducible).
 const BUILD_CHUNK: usize = 512;
@@ -452,27 +454,32 @@ impl<H: History> PairList<H> {
             let rad = particles.radius();
             let ids = particles.ids();
             let extra = lcut + self.skin;
+            // a 3 × 3 × 3 stencil holds at most 27 fullest cells
+            let max_candidates = 27 * grid.max_occupancy();
             let chunk = |c: usize| -> Vec<[u32; 2]> {
                 let lo = c * BUILD_CHUNK;
                 let hi = (lo + BUILD_CHUNK).min(n);
                 let mut v = Vec::with_capacity((hi - lo) * 8);
-                let mut partners: Vec<u32> = Vec::with_capacity(32);
+                let mut partners = vec![0u32; max_candidates.max(1)];
                 for i in lo..hi {
                     let xi = pos[i];
                     let ri = rad[i] + extra;
                     let cell = grid.coords(grid.cell_of[i] as usize);
-                    partners.clear();
-                    grid.for_each_candidate(cell, (1, 1, 1), |t| {
-                        let j = grid.items[t];
-                        if j as usize > i {
-                            let rl = ri + rad[j as usize];
-                            if mi.apply(grid.sorted_pos[t] - xi).length_squared() <= rl * rl {
-                                partners.push(j);
-                            }
+                    // branch-free compaction (about half the candidates are
+                    // j < i and most of the rest are out of range)
+                    let mut m = 0;
+                    grid.for_each_range(cell, (1, 1, 1), |s, e| {
+                        for t in s..e {
+                            let j = grid.items[t];
+                            let rl = ri + grid.sorted_rad[t];
+                            let d2 = mi.apply(grid.sorted_pos[t] - xi).length_squared();
+                            partners[m] = j;
+                            m += ((j as usize > i) & (d2 <= rl * rl)) as usize;
                         }
                     });
-                    partners.sort_unstable();
-                    for &j in &partners {
+                    let found = &mut partners[..m];
+                    found.sort_unstable();
+                    for &j in found.iter() {
                         let (a, b) = if ids[i] < ids[j as usize] { (i as u32, j) } else { (j, i as u32) };
                         v.push([a, b]);
                     }
@@ -493,6 +500,12 @@ impl<H: History> PairList<H> {
             all
         };
 
+        if new_pairs.len() > u32::MAX as usize {
+            return Err(Error::Inconsistent(format!(
+                "{} pairs: the pair list holds at most 2^32 - 1",
+                new_pairs.len()
+            )));
+        }
         let new_hist = self.transfer_histories(&new_pairs, particles.ids());
         self.pairs = new_pairs;
         self.hist = new_hist;
@@ -649,9 +662,10 @@ impl<H: History> PairList<H> {
         let (force, torque) = (&mut force[..n], &mut torque[..n]);
         let st = run_chunks(&ctx, 0, nchunks, &mut self.hist, force, torque, &mut self.scratch[..nchunks]);
         if nchunks > 1 {
-            // terms for particles of later chunks, in decreasing pair order
+            // terms for particles of later chunks, in decreasing pair order:
+            // for each target chunk, the latest source chunk first
             let scratch = &self.scratch[..nchunks];
-            force.par_chunks_mut(chunk).zip(torque.par_chunks_mut(chunk)).enumerate().for_each(|(d, (f, t))| {
+            let apply = |d: usize, f: &mut [Vec3], t: &mut [Vec3]| {
                 let s = d * chunk;
                 for sc in scratch[..d].iter().rev() {
                     for term in &sc.buckets[d] {
@@ -660,7 +674,18 @@ impl<H: History> PairList<H> {
                         t[q] += term.torque;
                     }
                 }
-            });
+            };
+            let cross: usize = scratch.iter().map(|sc| sc.buckets.iter().map(Vec::len).sum::<usize>()).sum();
+            if cross >= MIN_CROSS_PARALLEL {
+                force.par_chunks_mut(chunk).zip(torque.par_chunks_mut(chunk)).enumerate().for_each(|(d, (f, t))| {
+                    apply(d, f, t);
+                });
+            } else {
+                // few terms (spatially sorted storage): cheaper than waking the pool again
+                for (d, (f, t)) in force.chunks_mut(chunk).zip(torque.chunks_mut(chunk)).enumerate() {
+                    apply(d, f, t);
+                }
+            }
         }
         PairStats {
             max_overlap_ratio: st.max,
@@ -748,5 +773,37 @@ impl<H: History> PairList<H> {
     /// The cell grid of the last build (cells at least the largest list radius).
     pub fn grid(&self) -> &CellGrid {
         &self.grid
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stats_ties_go_to_the_smaller_pair_index_in_any_order() {
+        // pairs 3 and 7 tie at overlap ratio 0.1, pair 5 is smaller
+        let items = [(3usize, -0.1), (5, -0.05), (7, -0.1), (9, 0.2)];
+        let mut fwd = StatAcc::default();
+        for &(k, gap) in &items {
+            fwd.add(k, gap, 1.0, 2.0);
+        }
+        let mut rev = StatAcc::default();
+        for &(k, gap) in items.iter().rev() {
+            rev.add(k, gap, 1.0, 2.0);
+        }
+        for st in [fwd, rev] {
+            assert_eq!((st.max, st.worst, st.contacts), (0.1, Some(3), 3));
+        }
+        // merging halves in either order gives the same
+        let (mut a, mut b) = (StatAcc::default(), StatAcc::default());
+        a.add(7, -0.1, 1.0, 1.0);
+        b.add(3, -0.1, 1.0, 1.0);
+        b.add(5, -0.05, 1.0, 1.0);
+        for m in [StatAcc::merge(a, b), StatAcc::merge(b, a)] {
+            assert_eq!((m.max, m.worst, m.contacts), (0.1, Some(3), 3));
+        }
+        let none = StatAcc::merge(StatAcc::default(), StatAcc::default());
+        assert_eq!((none.max, none.worst, none.contacts), (0.0, None, 0));
     }
 }

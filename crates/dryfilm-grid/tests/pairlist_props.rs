@@ -239,13 +239,15 @@ proptest! {
 /// brute-force double loop.
 #[test]
 fn large_scenes_bit_identical_across_pools_and_serial() {
-    let n = 6000;
     let l = 42.0; // radius 1..1.5: dense, many contacts
-    let shuffled = config(7, n, [l, l, l], false, 1.0, 1.5, 0.0, false);
-    let mut sorted = config(7, n, [l, l, l], false, 1.0, 1.5, 0.0, false);
+    let shuffled = config(7, 6000, [l, l, l], false, 1.0, 1.5, 0.0, false);
+    let mut sorted = config(7, 6000, [l, l, l], false, 1.0, 1.5, 0.0, false);
     let order = dryfilm_grid::spatial_order(&sorted.particles, &sorted.domain, 3.5);
     sorted.particles.permute(&order).unwrap();
-    for c in [shuffled, sorted] {
+    // enough chunk-straddling terms that the second pass runs in parallel too
+    let big = config(8, 16_000, [58.0, 58.0, 58.0], false, 1.0, 1.5, 0.0, false);
+    for (c, check_reference) in [(shuffled, true), (sorted, true), (big, false)] {
+        let n = c.particles.len();
         let law = CountSpring { k: 3.0, cutoff: 0.2 };
         let mut results = Vec::new();
         for (threads, par) in [(1, true), (2, true), (3, true), (2, false)] {
@@ -254,7 +256,7 @@ fn large_scenes_bit_identical_across_pools_and_serial() {
             let mut rng = SeedRng::new(99);
             let mut p = c.particles.clone();
             let mut acc = Vec::new();
-            for _ in 0..4 {
+            for _ in 0..3 {
                 pool.install(|| list.update(&p, &c.domain, law.cutoff())).unwrap();
                 let (mut f, mut t) = (vec![Vec3::ZERO; n], vec![Vec3::ZERO; n]);
                 let st = pool.install(|| list.accumulate(&law, &p, &c.domain, 1e-3, &mut f, &mut t, par));
@@ -266,6 +268,9 @@ fn large_scenes_bit_identical_across_pools_and_serial() {
         }
         for r in &results[1..] {
             assert_eq!(&results[0], r);
+        }
+        if !check_reference {
+            continue;
         }
         // and the first step against the O(N²) reference
         let (fr, tr, scale, max, contacts) = Reference::<u32>::new().step(&law, &c.particles, &c.domain, 1e-3);

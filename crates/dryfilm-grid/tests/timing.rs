@@ -3,7 +3,8 @@
 //!
 //! N = 10 000 spheres of r = 25 nm, random dense packing φ ≈ 0.5 in a film
 //! slab (1.35 µm × 1.35 µm periodic), relaxed to small overlaps; cutoff 0
-//! (contact only), skin 5 nm.
+//! (contact only), skin 5 nm. `GRID_TIMING_ONLY=spring|hertz|hertz-par|rebuild`
+//! runs one configuration longer (for a profiler).
 
 mod common;
 
@@ -94,6 +95,36 @@ fn thread_cpu_ns() -> Option<u64> {
     s.split_whitespace().next()?.parse().ok()
 }
 
+/// Prints how a short (≈ 0.4 ms) embarrassingly parallel section scales from
+/// 1 to 2 threads on this machine, with a serial gap before each section as
+/// between steps: the ceiling for the pair loop's scaling (thread wake-up).
+fn machine_scaling() {
+    use rayon::prelude::*;
+    let v: Vec<f64> = (0..40_000).map(|i| i as f64).collect();
+    let mut w = vec![0.0; v.len()];
+    let mut per = [0.0; 2];
+    for (k, threads) in [1, 2].into_iter().enumerate() {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let mut total = 0.0;
+        for _ in 0..200 {
+            let t = Instant::now();
+            while t.elapsed().as_micros() < 50 {}
+            let t0 = Instant::now();
+            pool.install(|| {
+                w.par_iter_mut().zip(&v).with_min_len(5000).for_each(|(o, x)| *o = (x.sqrt() + 1.0).ln());
+            });
+            total += t0.elapsed().as_secs_f64();
+        }
+        per[k] = total / 200.0;
+    }
+    println!(
+        "machine: a {:.0} us parallel section takes {:.0} us on 2 threads ({:.2}x)",
+        per[0] * 1e6,
+        per[1] * 1e6,
+        per[0] / per[1]
+    );
+}
+
 /// Times `steps` steps of update + accumulate; reports the mean and the best
 /// block of 25 steps (the best block approximates an unloaded machine).
 fn time_law<P: PairForce>(name: &str, law: &P, p0: &Particles, d: &Domain, steps: usize, mode: &str)
@@ -166,11 +197,22 @@ fn pair_loop_timing() {
         // profiling aid: one configuration, many steps
         match only.as_str() {
             "spring" => time_law("spring", &spring, &p, &d, 5 * steps, "serial"),
+            "rebuild" => {
+                let mut list = PairList::<Vec3>::new(5e-9).unwrap();
+                list.set_parallel_build(false);
+                for _ in 0..200 {
+                    list.invalidate();
+                    list.update(&p, &d, 0.0).unwrap();
+                }
+            }
             "hertz-par" => pool1.install(|| time_law("hertz", &hertz, &p, &d, 5 * steps, "par x1")),
             _ => time_law("hertz", &hertz, &p, &d, 5 * steps, "serial"),
         }
         return;
     }
+    machine_scaling();
+    println!("(warm-up)");
+    time_law("spring", &spring, &p, &d, steps / 4, "serial");
     for _ in 0..2 {
         time_law("spring", &spring, &p, &d, steps, "serial");
         time_law("hertz", &hertz, &p, &d, steps, "serial");

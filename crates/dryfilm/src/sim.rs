@@ -238,6 +238,7 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Scene<P,
             observers: Vec::new(),
             warnings,
             recommended_dt,
+            many_grid: None,
         };
         // Forces of the initial state; histories do not advance (dt = 0).
         sim.with_pool(|s| s.compute_forces(0.0))?;
@@ -288,6 +289,7 @@ pub struct Simulation<P: PairForce, W: WallForce, B, M, I> {
     observers: Vec<ObserverSlot>,
     warnings: Vec<String>,
     recommended_dt: Option<f64>,
+    many_grid: Option<CellGrid>,
 }
 
 /// Why a run ended.
@@ -433,7 +435,7 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
         let frame = self.frame();
         let mut r = Ok(());
         for o in obs.iter_mut() {
-            if force_all || self.step % o.every == 0 {
+            if force_all || self.step.is_multiple_of(o.every) {
                 r = o.observer.observe(&frame);
                 if r.is_err() {
                     break;
@@ -449,7 +451,7 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
         let frame = self.frame();
         let mut r = Ok(());
         for o in obs.iter_mut() {
-            if o.every > 0 && self.step % o.every != 0 {
+            if !self.step.is_multiple_of(o.every) {
                 let _ = o.observer.observe(&frame);
             }
             let e = o.observer.finish(&frame);
@@ -589,7 +591,8 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
         // Many-body laws see the neighbours through a cell grid.
         if self.many.active() && n > 0 {
             let ring = (2.0 * self.particles.max_radius()).max(self.many.query_radius(&self.particles));
-            let grid = CellGrid::build(&self.particles, &self.domain, ring)?;
+            let grid = self.many_grid.get_or_insert_with(CellGrid::default);
+            grid.rebuild(&self.particles, &self.domain, ring)?;
             let q = grid.query(&self.particles, &self.domain);
             let sys = SystemView { particles: &self.particles, domain: &self.domain, env: &env };
             self.many.accumulate(&sys, &q, &mut self.force, &mut self.torque)?;

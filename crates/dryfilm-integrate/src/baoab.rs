@@ -77,13 +77,21 @@ impl Integrator for Baoab {
         let l = self.langevin;
         let (h, kt, seed, step) = (ctx.dt, l.noise_kt(), ctx.seed, ctx.step);
         let half = 0.5 * h;
+        // The OU coefficients depend only on (r, m): computed once for the
+        // first sphere and reused for every sphere equal to it (all of them
+        // in a monodisperse scene) — bit for bit the same numbers.
+        let first = k.radius.first().copied().zip(k.mass.first().copied());
+        let cached = first.map(|(r, m)| (r, m, ou_coefficients(l.xi(r), m, h, kt)));
         for_each_particle(k, force, torque, ctx.parallel, |b, x, v, w| {
             // B
             *v += half * b.force / b.mass;
             // A
             *x += half * *v;
             // O
-            let (c, s) = ou_coefficients(l.xi(b.radius), b.mass, h, kt);
+            let (c, s) = match cached {
+                Some((r, m, cs)) if r == b.radius && m == b.mass => cs,
+                _ => ou_coefficients(l.xi(b.radius), b.mass, h, kt),
+            };
             *v *= c;
             if s > 0.0 {
                 *v += s * gaussian3(seed, b.id, step, STREAM_TRANSLATION);

@@ -17,9 +17,9 @@
 //!
 //! i.e. the first four outputs of a SplitMix64 stream seeded with the key k
 //! (SplitMix64 passes BigCrush). Each z_j gives a uniform in the open
-//! interval (0, 1) with 53 random bits, u = (⌊z/2¹¹⌋ + ½)·2⁻⁵³, and two
-//! Box–Muller pairs give four independent standard normals of which three
-//! are returned. The largest magnitude reachable is √(−2 ln(2⁻⁵⁴)) ≈ 8.65.
+//! interval (0, 1) with 53 random bits, u = (⌊z/2¹¹⌋ + ½)·2⁻⁵³ ([`uniform`]);
+//! normals come from the ziggurat method fed by the same stream (see
+//! [`gaussian3`]).
 
 use dryfilm_core::{ParticleId, Vec3};
 
@@ -62,20 +62,51 @@ pub fn uniform(seed: u64, id: ParticleId, step: u64, stream: u32, j: u64) -> f64
     uniform_from_key(key(seed, id, step, stream), j)
 }
 
+/// The key's SplitMix64 stream as a [`rand::RngCore`], so that well-tested
+/// samplers (rand_distr's ziggurat) can draw from the counter.
+struct CounterStream {
+    key: u64,
+    j: u64,
+}
+
+impl rand::RngCore for CounterStream {
+    #[inline(always)]
+    fn next_u64(&mut self) -> u64 {
+        self.j += 1;
+        mix64(self.key.wrapping_add(self.j.wrapping_mul(PHI)))
+    }
+    #[inline(always)]
+    fn next_u32(&mut self) -> u32 {
+        (self.next_u64() >> 32) as u32
+    }
+    fn fill_bytes(&mut self, dest: &mut [u8]) {
+        for chunk in dest.chunks_mut(8) {
+            let b = self.next_u64().to_le_bytes();
+            chunk.copy_from_slice(&b[..chunk.len()]);
+        }
+    }
+    fn try_fill_bytes(&mut self, dest: &mut [u8]) -> Result<(), rand::Error> {
+        self.fill_bytes(dest);
+        Ok(())
+    }
+}
+
 /// Three independent standard normal numbers (mean 0, variance 1 each) for
 /// the counter `(seed, particle id, step, stream)` [-].
+///
+/// The Marsaglia–Tsang ziggurat (rand_distr's `StandardNormal`) draws from
+/// the key's SplitMix64 stream z_1, z_2, …; its rare rejections consume
+/// further outputs of the same stream, so the result is still a pure
+/// function of the counter.
 #[inline]
 pub fn gaussian3(seed: u64, id: ParticleId, step: u64, stream: u32) -> Vec3 {
-    let k = key(seed, id, step, stream);
-    let u1 = uniform_from_key(k, 0);
-    let u2 = uniform_from_key(k, 1);
-    let u3 = uniform_from_key(k, 2);
-    let u4 = uniform_from_key(k, 3);
-    let r1 = (-2.0 * u1.ln()).sqrt();
-    let r2 = (-2.0 * u3.ln()).sqrt();
-    let (s1, c1) = (std::f64::consts::TAU * u2).sin_cos();
-    let c2 = (std::f64::consts::TAU * u4).cos();
-    Vec3::new(r1 * c1, r1 * s1, r2 * c2)
+    use rand_distr::Distribution;
+    let mut rng = CounterStream { key: key(seed, id, step, stream), j: 0 };
+    let n = rand_distr::StandardNormal;
+    let x: f64 = n.sample(&mut rng);
+    let y: f64 = n.sample(&mut rng);
+    let z: f64 = n.sample(&mut rng);
+    Vec3::new(x, y, z)
 }
 
 #[cfg(test)]

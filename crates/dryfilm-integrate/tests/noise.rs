@@ -109,7 +109,7 @@ fn independence_across_components_ids_steps_streams_and_seeds() {
     let (x, y, z) = (comp(&base, 0), comp(&base, 1), comp(&base, 2));
     let sq = |a: &[f64]| a.iter().map(|t| t * t).collect::<Vec<f64>>();
     let mut checks = vec![
-        ("x,y (same Box-Muller pair)", corr(&x, &y)),
+        ("x,y (successive ziggurat draws)", corr(&x, &y)),
         ("y,z", corr(&y, &z)),
         ("x,z", corr(&x, &z)),
         ("x^2,y^2 (pair radius)", corr(&sq(&x), &sq(&y))),
@@ -134,7 +134,7 @@ fn independence_across_components_ids_steps_streams_and_seeds() {
 #[test]
 fn uniforms_fill_bins_evenly() {
     // χ² over 1000 bins for each of the 4 uniforms of a counter, and over
-    // 32 × 32 bins for the pairs (u0, u1) and (u2, u3) used by Box–Muller.
+    // 32 × 32 bins for the pairs (u0, u1) and (u2, u3) of the counter stream.
     let nb = 1000usize;
     let mut h = vec![vec![0u64; nb]; 4];
     let nb2 = 32usize;

@@ -164,19 +164,13 @@ impl ExplicitSphere {
 }
 
 /// `[materials]`: sphere and substrate materials (default: silica and glass, assumed).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct MaterialsSection {
     /// The spheres.
     pub sphere: MaterialSpec,
     /// The substrate.
     pub substrate: MaterialSpec,
-}
-
-impl Default for MaterialsSection {
-    fn default() -> Self {
-        Self { sphere: MaterialSpec::default(), substrate: MaterialSpec::default() }
-    }
 }
 
 /// `[materials.sphere]` / `[materials.substrate]`.

@@ -105,7 +105,7 @@ impl LengthUnit {
     fn to_file(self, x: f64) -> f64 {
         x * self.per_metre()
     }
-    fn from_file(self, x: f64) -> f64 {
+    fn to_si(self, x: f64) -> f64 {
         x / self.per_metre()
     }
 }
@@ -582,7 +582,7 @@ struct Prop {
 
 fn parse_properties(s: &str) -> std::result::Result<Vec<Prop>, String> {
     let parts: Vec<&str> = s.split(':').collect();
-    if parts.len() % 3 != 0 || parts.is_empty() {
+    if !parts.len().is_multiple_of(3) || parts.is_empty() {
         return Err(format!("Properties={s:?} is not a list of name:type:count triplets"));
     }
     let mut props = Vec::new();
@@ -660,12 +660,12 @@ fn parse_frame(comment: &str, rows: &[&str], comment_line: usize, loc: &dyn Fn(u
                 .map(|t| parse_real(t).ok_or_else(|| bad(comment_line, format!("Lattice entry {t:?} is not a number"))))
                 .collect::<Result<_>>()?;
             let l: [f64; 9] = match nums.len() {
-                9 => std::array::from_fn(|k| unit.from_file(nums[k])),
+                9 => std::array::from_fn(|k| unit.to_si(nums[k])),
                 3 => {
                     let mut l = [0.0; 9];
-                    l[0] = unit.from_file(nums[0]);
-                    l[4] = unit.from_file(nums[1]);
-                    l[8] = unit.from_file(nums[2]);
+                    l[0] = unit.to_si(nums[0]);
+                    l[4] = unit.to_si(nums[1]);
+                    l[8] = unit.to_si(nums[2]);
                     l
                 }
                 m => return Err(bad(comment_line, format!("Lattice has {m} numbers, expected 9 (or 3)"))),
@@ -698,8 +698,8 @@ fn parse_frame(comment: &str, rows: &[&str], comment_line: usize, loc: &dyn Fn(u
     };
     let time = number("time")?;
     let dt = number("dt")?;
-    let height = number("h")?.map(|h| unit.from_file(h));
-    let diameter = number("diameter")?.map(|d| unit.from_file(d));
+    let height = number("h")?.map(|h| unit.to_si(h));
+    let diameter = number("diameter")?.map(|d| unit.to_si(d));
     let table: Option<Vec<String>> = get("species_names").map(|s| s.split_whitespace().map(String::from).collect());
 
     let props = match get("Properties") {
@@ -762,7 +762,7 @@ fn parse_frame(comment: &str, rows: &[&str], comment_line: usize, loc: &dyn Fn(u
                     has_pos = true;
                     pos.push(vec3(unit.per_metre())?);
                 }
-                ("radius", 'R', 1) => radius.get_or_insert_with(Vec::new).push(unit.from_file(real(0)?)),
+                ("radius", 'R', 1) => radius.get_or_insert_with(Vec::new).push(unit.to_si(real(0)?)),
                 ("id", 'I', 1) => {
                     let v: u32 = cols[0]
                         .parse()

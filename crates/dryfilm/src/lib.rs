@@ -25,7 +25,7 @@ pub use dryfilm_grid as grid;
 pub use dryfilm_integrate as integrate;
 pub use observe::{Frame, Observer};
 pub use placement::FilmPacking;
-pub use sim::{RunSummary, Scene, Simulation, StepStats};
+pub use sim::{BadState, RunSummary, Scene, Simulation, StepStats};
 
 /// Everything a scene script needs, in one import.
 pub mod prelude {

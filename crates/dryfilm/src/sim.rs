@@ -257,6 +257,21 @@ pub struct StepStats {
     pub contacts: usize,
     /// Number of spheres touching the substrate.
     pub wall_contacts: usize,
+    /// First sphere (by storage order) whose state is not finite or lies below the substrate.
+    pub bad: Option<(u32, BadState)>,
+}
+
+/// What the instability scan found wrong with a sphere.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BadState {
+    /// Position not finite.
+    Position,
+    /// Velocity not finite.
+    Velocity,
+    /// Angular velocity not finite.
+    AngularVelocity,
+    /// Centre below the substrate plane z = 0.
+    BelowSubstrate,
 }
 
 struct ObserverSlot {
@@ -482,8 +497,10 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
         let ctx = StepContext { dt: self.dt, step: self.step, seed: self.seed, parallel: self.parallel() };
         self.integrator.advance(self.particles.kinematics_mut(), &self.force, &self.torque, &ctx);
         let domain = self.domain;
-        for p in self.particles.pos_mut() {
-            *p = domain.wrap(*p);
+        if self.parallel() {
+            self.particles.pos_mut().par_iter_mut().with_min_len(4096).for_each(|p| *p = domain.wrap(*p));
+        } else {
+            self.particles.pos_mut().iter_mut().for_each(|p| *p = domain.wrap(*p));
         }
         self.step += 1;
         self.time = self.step as f64 * self.dt;
@@ -502,10 +519,11 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
         {
             let p = &self.particles;
             let (wall, body) = (&self.wall, &self.body);
-            let use_wall = wall.active() && self.domain.has_substrate();
+            let has_substrate = self.domain.has_substrate();
+            let use_wall = wall.active() && has_substrate;
             let use_body = body.active();
             let wall_cut = wall.cutoff();
-            let kernel = |(k, ((f, t), h)): (usize, ((&mut Vec3, &mut Vec3), &mut W::History))| -> (f64, usize) {
+            let kernel = |(k, ((f, t), h)): (usize, ((&mut Vec3, &mut Vec3), &mut W::History))| -> (f64, usize, Option<(usize, BadState)>) {
                 let b = Body {
                     radius: p.radius()[k],
                     mass: p.mass()[k],
@@ -514,6 +532,18 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
                     species: p.species()[k],
                 };
                 let pos = p.pos()[k];
+                // Instability scan of the advanced state, fused into this pass.
+                let bad = if !pos.is_finite() {
+                    Some((k, BadState::Position))
+                } else if !b.vel.is_finite() {
+                    Some((k, BadState::Velocity))
+                } else if !b.omega.is_finite() {
+                    Some((k, BadState::AngularVelocity))
+                } else if has_substrate && pos.z < 0.0 {
+                    Some((k, BadState::BelowSubstrate))
+                } else {
+                    None
+                };
                 let mut out = dryfilm_core::BodyOut::ZERO;
                 let mut ov = 0.0;
                 let mut touching = 0;
@@ -534,14 +564,16 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
                 }
                 *f = out.force;
                 *t = out.torque;
-                (ov, touching)
+                (ov, touching, bad)
             };
-            let reduce = |a: (f64, usize, usize), b: (f64, usize, usize)| {
-                let worst = if b.0 > a.0 { b } else { a };
-                (worst.0, worst.1, a.2 + b.2)
+            type Acc = (f64, usize, usize, Option<(usize, BadState)>);
+            // Associative and order-preserving: ties keep the earlier sphere.
+            let reduce = |a: Acc, b: Acc| {
+                let worst = if b.0 > a.0 { (b.0, b.1) } else { (a.0, a.1) };
+                (worst.0, worst.1, a.2 + b.2, a.3.or(b.3))
             };
             let items = self.force.iter_mut().zip(self.torque.iter_mut()).zip(self.wall_history.iter_mut());
-            let (ov, worst, touching) = if parallel {
+            let (ov, worst, touching, bad) = if parallel {
                 self.force
                     .par_iter_mut()
                     .zip(self.torque.par_iter_mut())
@@ -550,21 +582,22 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
                     .with_min_len(1024)
                     .map(|x| {
                         let k = x.0;
-                        let (ov, t) = kernel(x);
-                        (ov, k, t)
+                        let (ov, t, bad) = kernel(x);
+                        (ov, k, t, bad)
                     })
-                    .reduce(|| (0.0, usize::MAX, 0), reduce)
+                    .reduce(|| (0.0, usize::MAX, 0, None), reduce)
             } else {
                 items
                     .enumerate()
                     .map(|x| {
                         let k = x.0;
-                        let (ov, t) = kernel(x);
-                        (ov, k, t)
+                        let (ov, t, bad) = kernel(x);
+                        (ov, k, t, bad)
                     })
-                    .fold((0.0, usize::MAX, 0), reduce)
+                    .fold((0.0, usize::MAX, 0, None), reduce)
             };
             stats.wall_contacts = touching;
+            stats.bad = bad.map(|(k, what)| (p.ids()[k], what));
             if ov > 0.0 {
                 stats.max_overlap_ratio = ov;
                 stats.worst_particle = Some(p.ids()[worst]);
@@ -601,35 +634,31 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
         Ok(())
     }
 
+    /// Stops the run on a bad state found by the scan of the last force
+    /// evaluation (non-finite state, sphere below the substrate) or on an
+    /// overlap beyond the limit. A velocity that `finish` made non-finite is
+    /// caught by the next step's scan (its positions become non-finite).
     fn check_stability(&self) -> Result<()> {
         let p = &self.particles;
-        let unstable = |k: usize, quantity: &'static str, value: f64| Error::Unstable {
+        let unstable = |id: u32, quantity: &'static str, value: f64| Error::Unstable {
             step: self.step,
             time: self.time,
-            particle: p.ids()[k],
+            particle: id,
             quantity,
             value,
             suggested_dt: self.recommended_dt.map_or(0.5 * self.dt, |r| r.min(0.5 * self.dt)),
         };
-        for k in 0..p.len() {
-            let (x, v, w) = (p.pos()[k], p.vel()[k], p.omega()[k]);
-            if !x.is_finite() {
-                return Err(unstable(k, "position [m]", x.length()));
-            }
-            if !v.is_finite() {
-                return Err(unstable(k, "velocity [m/s]", v.length()));
-            }
-            if !w.is_finite() {
-                return Err(unstable(k, "angular velocity [rad/s]", w.length()));
-            }
-            if self.domain.has_substrate() && x.z < 0.0 {
-                return Err(unstable(k, "z below the substrate [m]", x.z));
-            }
+        if let Some((id, what)) = self.stats.bad {
+            let k = p.index_of(id).unwrap_or(0);
+            return Err(match what {
+                BadState::Position => unstable(id, "position [m]", p.pos()[k].length()),
+                BadState::Velocity => unstable(id, "velocity [m/s]", p.vel()[k].length()),
+                BadState::AngularVelocity => unstable(id, "angular velocity [rad/s]", p.omega()[k].length()),
+                BadState::BelowSubstrate => unstable(id, "z below the substrate [m]", p.pos()[k].z),
+            });
         }
         if self.stats.max_overlap_ratio > self.max_overlap_ratio {
-            let id = self.stats.worst_particle.unwrap_or(0);
-            let k = p.index_of(id).unwrap_or(0);
-            return Err(unstable(k, "overlap / radius", self.stats.max_overlap_ratio));
+            return Err(unstable(self.stats.worst_particle.unwrap_or(0), "overlap / radius", self.stats.max_overlap_ratio));
         }
         Ok(())
     }

@@ -477,7 +477,9 @@ fn svg_item(s: &mut String, item: &Item, clip_id: &mut usize) {
             let mut segs: Vec<Vec<(f32, f32)>> = vec![Vec::new()];
             for &(x, y) in points {
                 if x.is_finite() && y.is_finite() {
-                    segs.last_mut().map(|v| v.push((x, y)));
+                    if let Some(v) = segs.last_mut() {
+                        v.push((x, y));
+                    }
                 } else if !segs.last().is_some_and(|v| v.is_empty()) {
                     segs.push(Vec::new());
                 }

@@ -554,7 +554,7 @@ impl SnapshotRecorder {
                 domain: *s.domain,
             });
         }
-        if self.every > 0 && s.step % self.every == 0 {
+        if self.every > 0 && s.step.is_multiple_of(self.every) {
             let path = self.dir.join(format!("{}_step{:010}.png", self.prefix, s.step));
             render_snapshot(s, &self.style)?.save_png(&path)?;
             written.push(path);

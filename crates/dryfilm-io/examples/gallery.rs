@@ -59,7 +59,8 @@ fn main() -> dryfilm_core::Result<()> {
     }
     let mut xyz = XyzWriter::create(out.join("trajectory.xyz"), XyzOptions::default())?;
     let mut csv = DryingCsv::create(out.join("series.csv"), 3)?;
-    let mut rec = SnapshotRecorder::new(out.join("snapshots"), &[3.0, 2.0, 1.6, 0.8, 0.3, 0.0], SnapshotStyle::default())?;
+    let mut rec =
+        SnapshotRecorder::new(out.join("snapshots"), &[3.0, 2.0, 1.6, 0.8, 0.3, 0.0], SnapshotStyle::default())?;
     let steps = 60u64;
     for k in 0..=steps {
         let s = k as f64 / steps as f64;

@@ -304,7 +304,10 @@ impl<H: History, W: History> Checkpoint<H, W> {
             return bad(format!("dt {} is not >= 0 and finite", self.dt));
         }
         if self.interface.time.to_bits() != self.time.to_bits() {
-            return bad(format!("interface record time {} differs from the checkpoint time {}", self.interface.time, self.time));
+            return bad(format!(
+                "interface record time {} differs from the checkpoint time {}",
+                self.interface.time, self.time
+            ));
         }
         Ok(())
     }

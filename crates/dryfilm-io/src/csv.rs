@@ -23,8 +23,7 @@ use std::path::{Path, PathBuf};
 
 /// Checks that a column name needs no CSV quoting.
 fn check_column_name(name: &str) -> Result<()> {
-    if name.is_empty() || name.trim() != name || name.chars().any(|c| c == ',' || c == '"' || c == '\n' || c == '\r')
-    {
+    if name.is_empty() || name.trim() != name || name.chars().any(|c| c == ',' || c == '"' || c == '\n' || c == '\r') {
         return Err(Error::Inconsistent(format!(
             "CSV column name {name:?} must be non-empty, without surrounding spaces, commas, quotes or line breaks"
         )));
@@ -219,7 +218,9 @@ pub fn parse_csv(text: &str, source: &str) -> Result<TimeSeries> {
                     "" | "NaN" | "nan" | "NA" => Ok(f64::NAN),
                     "inf" | "+inf" | "Infinity" => Ok(f64::INFINITY),
                     "-inf" | "-Infinity" => Ok(f64::NEG_INFINITY),
-                    _ => c.parse::<f64>().map_err(|_| bad_file(source, format!("line {}: {c:?} is not a number", k + 1))),
+                    _ => {
+                        c.parse::<f64>().map_err(|_| bad_file(source, format!("line {}: {c:?} is not a number", k + 1)))
+                    }
                 }
             })
             .collect::<Result<Vec<f64>>>()?;
@@ -244,8 +245,10 @@ pub fn kinetic_temperature(p: &Particles) -> f64 {
 /// `psi6_mean_layer{k}`; then `kinetic_temperature_K`, `max_overlap_ratio`,
 /// `contacts`.
 pub fn drying_columns(layers: usize) -> Vec<String> {
-    let mut c: Vec<String> =
-        ["step", "t_s", "h_m", "h_over_d", "n_total", "n_suspended", "n_layers"].iter().map(|s| s.to_string()).collect();
+    let mut c: Vec<String> = ["step", "t_s", "h_m", "h_over_d", "n_total", "n_suspended", "n_layers"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
     for k in 1..=layers {
         for name in ["n", "coverage", "iof", "delaunay_iof", "psi6_global", "psi6_mean"] {
             c.push(format!("{name}_layer{k}"));
@@ -273,14 +276,7 @@ pub fn drying_row(s: &Snapshot<'_>, report: Option<&Report>, layers: usize) -> V
     for k in 1..=layers {
         match report {
             Some(r) => match r.layer(k) {
-                Some(l) => row.extend([
-                    l.count as f64,
-                    l.coverage,
-                    l.iof,
-                    l.delaunay_iof,
-                    l.psi6_global,
-                    l.psi6_mean,
-                ]),
+                Some(l) => row.extend([l.count as f64, l.coverage, l.iof, l.delaunay_iof, l.psi6_global, l.psi6_mean]),
                 None => row.extend([0.0, 0.0, f64::NAN, f64::NAN, f64::NAN, f64::NAN]),
             },
             None => row.extend([f64::NAN; 6]),
@@ -340,7 +336,11 @@ impl DryingCsv {
     pub fn write(&mut self, s: &Snapshot<'_>) -> Result<()> {
         let report = if s.domain.has_substrate() {
             Some(analyze(s.particles.pos(), s.particles.radius(), s.domain, &self.opts).map_err(|e| {
-                Error::Inconsistent(format!("drying CSV {}: analysis at step {} failed: {e}", self.path().display(), s.step))
+                Error::Inconsistent(format!(
+                    "drying CSV {}: analysis at step {} failed: {e}",
+                    self.path().display(),
+                    s.step
+                ))
             })?)
         } else {
             None

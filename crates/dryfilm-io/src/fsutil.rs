@@ -96,6 +96,17 @@ pub(crate) fn fmt_f64(x: f64) -> String {
     }
 }
 
+/// As [`fmt_f64`], but finite values always look like reals (`1500.0`,
+/// not `1500`), so that readers that infer types (extxyz, ASE) see a float.
+pub(crate) fn fmt_real(x: f64) -> String {
+    let s = fmt_f64(x);
+    if x.is_finite() && !s.contains(['.', 'e']) {
+        s + ".0"
+    } else {
+        s
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -629,7 +629,8 @@ impl SceneFile {
 
     /// The scene as TOML text (every key written, units in the key names).
     pub fn to_toml_string(&self) -> Result<String> {
-        let body = toml::to_string(self).map_err(|e| Error::Inconsistent(format!("cannot write scene as TOML: {e}")))?;
+        let body =
+            toml::to_string(self).map_err(|e| Error::Inconsistent(format!("cannot write scene as TOML: {e}")))?;
         Ok(format!(
             "# dryfilm scene file (format_version {SCENE_FORMAT_VERSION}); the unit of each value is in its key name.\n\
              # Schema: docs/parts/io.md.\n\n{body}"
@@ -839,7 +840,13 @@ impl SceneFile {
         }
         check_range("forces.dlvo.relative_permittivity", d.relative_permittivity, 1.0, f64::MAX, ">= 1 and finite")?;
         check_range("forces.dlvo.hamaker_J", d.hamaker_j, -1e-16, 1e-16, "finite with |A| <= 1e-16 J")?;
-        check_range("forces.dlvo.hamaker_substrate_J", d.hamaker_substrate_j, -1e-16, 1e-16, "finite with |A| <= 1e-16 J")?;
+        check_range(
+            "forces.dlvo.hamaker_substrate_J",
+            d.hamaker_substrate_j,
+            -1e-16,
+            1e-16,
+            "finite with |A| <= 1e-16 J",
+        )?;
         check_positive("forces.dlvo.h_min_nm", d.h_min_nm)?;
         if !(d.tolerance.is_finite() && d.tolerance > 0.0 && d.tolerance < 1.0) {
             return Err(Error::invalid("forces.dlvo.tolerance", d.tolerance, "in (0, 1)"));

@@ -6,7 +6,7 @@
 //!
 //! ```text
 //! 2
-//! Lattice="13500 0 0 0 13500 0 0 0 1500" Properties=species:S:1:pos:R:3:radius:R:1:id:I:1:velo:R:3 pbc="T T F" step=0 time=0 h=1500 diameter=500 h_over_d=3 length_unit="A" velocity_unit="A/s" time_unit="s" species_names="Si" program="dryfilm"
+//! Lattice="13500.0 0 0 0 13500.0 0 0 0 1500.0" Properties=species:S:1:pos:R:3:radius:R:1:id:I:1:velo:R:3 pbc="T T F" step=0 time=0.0 h=1500.0 diameter=500.0 h_over_d=3.0 length_unit="A" velocity_unit="A/s" time_unit="s" species_names="Si" program="dryfilm"
 //! Si 6750 6750 250 250 0 0 0 0
 //! Si 1000.5 2000.25 750 250 1 0 0 -1.5e-2
 //! ```
@@ -15,7 +15,9 @@
 //!   specification (libAtoms/extxyz) defines them: `Lattice` (three cell
 //!   vectors, 9 numbers, row by row), `Properties` (the columns:
 //!   `name:type:count` triplets, types `S` string, `R` real, `I` integer,
-//!   `L` logical), `pbc` (periodic in x, y, z), and dryfilm's keys: `step`,
+//!   `L` logical), `pbc` (periodic in x, y, z), and dryfilm's keys: `step`
+//!   (an integer; every other number is written as a real, e.g. `1500.0`, so
+//!   that type-inferring readers always see a float),
 //!   `time` [s], `dt` [s], `h` (film thickness, in the length unit),
 //!   `diameter` (reference d), `h_over_d`, `length_unit`, `velocity_unit`,
 //!   `time_unit`, `species_names` (the name of species 0, 1, … in order) and
@@ -47,7 +49,7 @@
 //! of every line and the values' types. Errors name the file, the frame and
 //! the line.
 
-use crate::fsutil::{bad_file, ensure_parent, fmt_f64, io_err};
+use crate::fsutil::{bad_file, ensure_parent, fmt_f64, fmt_real, io_err};
 use crate::snapshot::Snapshot;
 use dryfilm_core::{Domain, Error, Particles, Result, Vec3};
 use std::fmt::Write as _;
@@ -147,9 +149,10 @@ impl XyzOptions {
     fn species_name(&self, k: u16) -> Result<&str> {
         let k = k as usize;
         if self.species_names.is_empty() {
-            DEFAULT_SPECIES.get(k).copied().ok_or_else(|| {
-                Error::invalid("species index", k as f64, "< 105 without XyzOptions::species_names")
-            })
+            DEFAULT_SPECIES
+                .get(k)
+                .copied()
+                .ok_or_else(|| Error::invalid("species index", k as f64, "< 105 without XyzOptions::species_names"))
         } else {
             self.species_names.get(k).map(String::as_str).ok_or_else(|| {
                 Error::Inconsistent(format!(
@@ -205,28 +208,29 @@ pub fn format_frame(s: &Snapshot<'_>, opts: &XyzOptions) -> Result<String> {
     }
     let mut out = String::with_capacity(64 + n * 96);
     let f = |x: f64| fmt_f64(u.to_file(x));
+    let fr = |x: f64| fmt_real(u.to_file(x));
     let _ = writeln!(out, "{n}");
     let _ = write!(
         out,
         "Lattice=\"{} 0 0 0 {} 0 0 0 {}\" Properties={props} pbc=\"T T {}\" step={} time={}",
-        f(s.domain.lx()),
-        f(s.domain.ly()),
-        f(lz),
+        fr(s.domain.lx()),
+        fr(s.domain.ly()),
+        fr(lz),
         if s.domain.lz().is_some() { "T" } else { "F" },
         s.step,
-        fmt_f64(s.time),
+        fmt_real(s.time),
     );
     if s.dt.is_finite() {
-        let _ = write!(out, " dt={}", fmt_f64(s.dt));
+        let _ = write!(out, " dt={}", fmt_real(s.dt));
     }
     if s.height.is_finite() {
-        let _ = write!(out, " h={}", f(s.height));
+        let _ = write!(out, " h={}", fr(s.height));
     }
     if s.diameter.is_finite() {
-        let _ = write!(out, " diameter={}", f(s.diameter));
+        let _ = write!(out, " diameter={}", fr(s.diameter));
     }
     if s.height.is_finite() && s.diameter.is_finite() && s.diameter > 0.0 {
-        let _ = write!(out, " h_over_d={}", fmt_f64(s.h_over_d()));
+        let _ = write!(out, " h_over_d={}", fmt_real(s.h_over_d()));
     }
     let _ = writeln!(
         out,
@@ -439,10 +443,9 @@ pub fn parse_xyz(text: &str, source: &str) -> Result<Vec<XyzFrame>> {
         }
         let frame_no = frames.len();
         let loc = |line: usize| format!("{source}: frame {frame_no}, line {}", line + 1);
-        let n: usize = lines[k]
-            .trim()
-            .parse()
-            .map_err(|_| Error::Inconsistent(format!("{}: expected the number of particles, found {:?}", loc(k), lines[k])))?;
+        let n: usize = lines[k].trim().parse().map_err(|_| {
+            Error::Inconsistent(format!("{}: expected the number of particles, found {:?}", loc(k), lines[k]))
+        })?;
         if k + 1 >= lines.len() {
             return Err(Error::Inconsistent(format!("{}: truncated frame (no comment line)", loc(k))));
         }
@@ -646,9 +649,9 @@ fn parse_frame(comment: &str, rows: &[&str], comment_line: usize, loc: &dyn Fn(u
     let number = |key: &str| -> Result<Option<f64>> {
         match get(key) {
             None => Ok(None),
-            Some(v) => parse_real(v)
-                .map(Some)
-                .ok_or_else(|| bad(comment_line, format!("`{key}` = {v:?} is not a number"))),
+            Some(v) => {
+                parse_real(v).map(Some).ok_or_else(|| bad(comment_line, format!("`{key}` = {v:?} is not a number")))
+            }
         }
     };
     let lattice = match get("Lattice") {
@@ -694,7 +697,9 @@ fn parse_frame(comment: &str, rows: &[&str], comment_line: usize, loc: &dyn Fn(u
     };
     let step = match get("step") {
         None => None,
-        Some(v) => Some(v.parse::<u64>().map_err(|_| bad(comment_line, format!("step = {v:?} is not an integer >= 0")))?),
+        Some(v) => {
+            Some(v.parse::<u64>().map_err(|_| bad(comment_line, format!("step = {v:?} is not an integer >= 0")))?)
+        }
     };
     let time = number("time")?;
     let dt = number("dt")?;
@@ -704,10 +709,9 @@ fn parse_frame(comment: &str, rows: &[&str], comment_line: usize, loc: &dyn Fn(u
 
     let props = match get("Properties") {
         Some(p) => parse_properties(p).map_err(|e| bad(comment_line, e))?,
-        None => vec![
-            Prop { name: "species".into(), kind: 'S', count: 1 },
-            Prop { name: "pos".into(), kind: 'R', count: 3 },
-        ],
+        None => {
+            vec![Prop { name: "species".into(), kind: 'S', count: 1 }, Prop { name: "pos".into(), kind: 'R', count: 3 }]
+        }
     };
     let plain = get("Properties").is_none();
     let ncols: usize = props.iter().map(|p| p.count).sum();
@@ -735,9 +739,11 @@ fn parse_frame(comment: &str, rows: &[&str], comment_line: usize, loc: &dyn Fn(u
             let cols = &tok[c..c + p.count];
             c += p.count;
             let real = |k: usize| -> Result<f64> {
-                parse_real(cols[k]).ok_or_else(|| bad(line, format!("column `{}`: {:?} is not a number", p.name, cols[k])))
+                parse_real(cols[k])
+                    .ok_or_else(|| bad(line, format!("column `{}`: {:?} is not a number", p.name, cols[k])))
             };
-            let vec3 = |scale: f64| -> Result<Vec3> { Ok(Vec3::new(real(0)? / scale, real(1)? / scale, real(2)? / scale)) };
+            let vec3 =
+                |scale: f64| -> Result<Vec3> { Ok(Vec3::new(real(0)? / scale, real(1)? / scale, real(2)? / scale)) };
             match (p.name.as_str(), p.kind, p.count) {
                 ("species", 'S', 1) => {
                     has_species = true;
@@ -764,9 +770,9 @@ fn parse_frame(comment: &str, rows: &[&str], comment_line: usize, loc: &dyn Fn(u
                 }
                 ("radius", 'R', 1) => radius.get_or_insert_with(Vec::new).push(unit.to_si(real(0)?)),
                 ("id", 'I', 1) => {
-                    let v: u32 = cols[0]
-                        .parse()
-                        .map_err(|_| bad(line, format!("column `id`: {:?} is not an id (integer in 0..2^32)", cols[0])))?;
+                    let v: u32 = cols[0].parse().map_err(|_| {
+                        bad(line, format!("column `id`: {:?} is not an id (integer in 0..2^32)", cols[0]))
+                    })?;
                     id.get_or_insert_with(Vec::new).push(v);
                 }
                 ("velo" | "vel", 'R', 3) => vel.get_or_insert_with(Vec::new).push(vec3(vel_per_metre)?),

@@ -30,6 +30,11 @@ fn main() -> Result<()> {
     let t = Instant::now();
     sim.run_steps(steps)?;
     let s = t.elapsed().as_secs_f64();
-    println!("N = {n}, {steps} steps, {threads} threads: {:.1} ns per particle-step, {} rebuilds, {} contacts", s * 1e9 / (n as f64 * steps as f64), sim.neighbour_rebuilds(), sim.stats().contacts);
+    println!(
+        "N = {n}, {steps} steps, {threads} threads: {:.1} ns per particle-step, {} rebuilds, {} contacts",
+        s * 1e9 / (n as f64 * steps as f64),
+        sim.neighbour_rebuilds(),
+        sim.stats().contacts
+    );
     Ok(())
 }

@@ -10,6 +10,16 @@
 //! builder, the [`Simulation`] loop with [`Observer`]s, and the random
 //! initial placement [`FilmPacking`].
 //!
+//! | module | crate | holds |
+//! |---|---|---|
+//! | [`core`] | dryfilm-core | units, particles, domain, interface, force traits, test kit |
+//! | [`grid`] | dryfilm-grid | neighbour lists, fused pair loop |
+//! | [`contact`] | dryfilm-contact | Hertz–Mindlin contact |
+//! | [`dlvo`] | dryfilm-dlvo | double layer, van der Waals |
+//! | [`capillary`] | dryfilm-capillary | vertical and lateral capillary forces |
+//! | [`integrate`] | dryfilm-integrate | integrators, noise, time-step advisor |
+//! | [`analysis`] | dryfilm-analysis | layers, Voronoi, IOF, ψ6, g(r) |
+//!
 //! Units: SI `f64` everywhere; helpers such as [`units::nm`] read like the paper.
 #![warn(missing_docs)]
 
@@ -18,9 +28,12 @@ pub mod observe;
 pub mod placement;
 pub mod sim;
 
+pub use dryfilm_analysis as analysis;
+pub use dryfilm_capillary as capillary;
 pub use dryfilm_contact as contact;
 pub use dryfilm_core as core;
 pub use dryfilm_core::{units, Domain, Error, Material, Particles, Result, Solvent, Vec3};
+pub use dryfilm_dlvo as dlvo;
 pub use dryfilm_grid as grid;
 pub use dryfilm_integrate as integrate;
 pub use observe::{Frame, Observer};
@@ -29,12 +42,14 @@ pub use sim::{BadState, RunSummary, Scene, Simulation, StepStats};
 
 /// Everything a scene script needs, in one import.
 pub mod prelude {
+    pub use crate::capillary::{CapillaryParams, LateralCapillary, VerticalCapillary};
     pub use crate::contact::{HertzMindlin, HertzMindlinWall};
     pub use crate::core::units::*;
     pub use crate::core::{
         BodyForce, ConstantEvaporation, Domain, Error, Force, InterfaceLaw, Material, PairForce, Particles, Result,
-        Solvent, Vec3, WallForce,
+        Solvent, TabulatedInterface, Vec3, WallForce,
     };
+    pub use crate::dlvo::{DoubleLayer, DoubleLayerWall, VanDerWaals, VanDerWaalsWall};
     pub use crate::forces::UniformForce;
     pub use crate::integrate::{Baoab, ExplicitEuler, Gjf, Integrator, Langevin, Overdamped, SemiImplicitEuler};
     pub use crate::observe::{Frame, Observer};

@@ -658,7 +658,11 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
             });
         }
         if self.stats.max_overlap_ratio > self.max_overlap_ratio {
-            return Err(unstable(self.stats.worst_particle.unwrap_or(0), "overlap / radius", self.stats.max_overlap_ratio));
+            return Err(unstable(
+                self.stats.worst_particle.unwrap_or(0),
+                "overlap / radius",
+                self.stats.max_overlap_ratio,
+            ));
         }
         Ok(())
     }

@@ -8,9 +8,7 @@ use crate::fsutil::{io_err, write_atomic};
 use dryfilm_core::{Error, Result};
 use std::fmt::Write as _;
 use std::path::Path;
-use tiny_skia::{
-    FillRule, LineCap, LineJoin, Mask, Paint, PathBuilder, Pixmap, Rect, Stroke, StrokeDash, Transform,
-};
+use tiny_skia::{FillRule, LineCap, LineJoin, Mask, Paint, PathBuilder, Pixmap, Rect, Stroke, StrokeDash, Transform};
 
 /// An sRGB colour with alpha (0–255 each, not premultiplied).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -265,16 +263,7 @@ impl Figure {
     }
     /// Horizontal text.
     pub fn text(&mut self, x: f32, y: f32, text: impl Into<String>, size: f32, halign: HAlign, valign: VAlign) {
-        self.push(Item::Text {
-            x,
-            y,
-            text: text.into(),
-            size,
-            color: Rgba::BLACK,
-            halign,
-            valign,
-            vertical: false,
-        });
+        self.push(Item::Text { x, y, text: text.into(), size, color: Rgba::BLACK, halign, valign, vertical: false });
     }
 
     /// Renders the picture.
@@ -336,21 +325,21 @@ impl Figure {
 
 fn shift(item: Item, dx: f32, dy: f32) -> Item {
     match item {
-        Item::Line { points, color, width, dash, closed } => {
-            Item::Line { points: points.into_iter().map(|(x, y)| (x + dx, y + dy)).collect(), color, width, dash, closed }
-        }
+        Item::Line { points, color, width, dash, closed } => Item::Line {
+            points: points.into_iter().map(|(x, y)| (x + dx, y + dy)).collect(),
+            color,
+            width,
+            dash,
+            closed,
+        },
         Item::Circle { cx, cy, r, fill, stroke } => Item::Circle { cx: cx + dx, cy: cy + dy, r, fill, stroke },
         Item::Rect { x, y, w, h, fill, stroke } => Item::Rect { x: x + dx, y: y + dy, w, h, fill, stroke },
         Item::Text { x, y, text, size, color, halign, valign, vertical } => {
             Item::Text { x: x + dx, y: y + dy, text, size, color, halign, valign, vertical }
         }
-        Item::Clip { x, y, w, h, items } => Item::Clip {
-            x: x + dx,
-            y: y + dy,
-            w,
-            h,
-            items: items.into_iter().map(|i| shift(i, dx, dy)).collect(),
-        },
+        Item::Clip { x, y, w, h, items } => {
+            Item::Clip { x: x + dx, y: y + dy, w, h, items: items.into_iter().map(|i| shift(i, dx, dy)).collect() }
+        }
     }
 }
 
@@ -379,7 +368,8 @@ fn draw(pm: &mut Pixmap, item: &Item, mask: Option<&Mask>) {
                 pb.close();
             }
             let Some(path) = pb.finish() else { return };
-            let mut stroke = Stroke { width: *width, line_cap: LineCap::Round, line_join: LineJoin::Round, ..Default::default() };
+            let mut stroke =
+                Stroke { width: *width, line_cap: LineCap::Round, line_join: LineJoin::Round, ..Default::default() };
             if let Dash::Dashed { on, off } = *dash {
                 stroke.line_cap = LineCap::Butt;
                 stroke.dash = StrokeDash::new(vec![on, off], 0.0);

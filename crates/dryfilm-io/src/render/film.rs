@@ -362,8 +362,30 @@ fn draw_panel(fig: &mut Figure, ox: f64, oy: f64, s: &Snapshot<'_>, style: &Snap
                 }
             }
             ColorBy::Height => {
-                entries.push((viridis(0.0), "z = 0".into(), false));
-                entries.push((viridis(1.0), format!("z = {}", fmt_length(z_max)), false));
+                // a small colour bar: "height z  0 [bar] 95 nm"
+                let label = "height z:";
+                fig.text(x as f32, row_y as f32, label, small, HAlign::Start, VAlign::Middle);
+                x += text_width(label, small) as f64 + 6.0;
+                fig.text(x as f32, row_y as f32, "0", small, HAlign::Start, VAlign::Middle);
+                x += text_width("0", small) as f64 + 4.0;
+                let (bar_w, steps) = (90.0, 45);
+                for k in 0..steps {
+                    let t = (k as f64 + 0.5) / steps as f64;
+                    let x_k = x + bar_w * k as f64 / steps as f64;
+                    fig.rect(
+                        x_k as f32,
+                        (row_y - 5.0) as f32,
+                        (bar_w / steps as f64 + 0.5) as f32,
+                        10.0,
+                        Some(viridis(t)),
+                        None,
+                    );
+                }
+                fig.rect(x as f32, (row_y - 5.0) as f32, bar_w as f32, 10.0, None, Some((Rgba::rgb(90, 90, 90), 0.8)));
+                x += bar_w + 4.0;
+                let top = format!("{:.0} nm", z_max * 1e9);
+                fig.text(x as f32, row_y as f32, top.clone(), small, HAlign::Start, VAlign::Middle);
+                x += text_width(&top, small) as f64 + 14.0;
             }
         }
         if s.height.is_finite() && s.height <= z_max {
@@ -423,7 +445,8 @@ pub fn render_snapshot_grid(snapshots: &[Snapshot<'_>], columns: usize, style: &
     let mut panels = Vec::with_capacity(snapshots.len());
     for (k, s) in snapshots.iter().enumerate() {
         let label = panel_label(k);
-        let st = SnapshotStyle { title: Some(format!("({label}) {}", auto_title(s))), z_max: Some(z_max), ..style.clone() };
+        let st =
+            SnapshotStyle { title: Some(format!("({label}) {}", auto_title(s))), z_max: Some(z_max), ..style.clone() };
         let mut f = Figure::new(style.width, 1);
         let h = draw_panel(&mut f, 0.0, 0.0, s, &st, z_max)?;
         panels.push((f, h));
@@ -515,7 +538,15 @@ impl SnapshotRecorder {
         let mut targets = h_over_d.to_vec();
         targets.sort_by(|a, b| b.total_cmp(a));
         targets.dedup();
-        Ok(Self { dir: dir.as_ref().to_path_buf(), prefix: "snapshot".into(), targets, next: 0, every: 0, style, captured: Vec::new() })
+        Ok(Self {
+            dir: dir.as_ref().to_path_buf(),
+            prefix: "snapshot".into(),
+            targets,
+            next: 0,
+            every: 0,
+            style,
+            captured: Vec::new(),
+        })
     }
 
     /// Also writes `snapshot_step{step}.png` every `n` steps (0: never).

@@ -245,7 +245,8 @@ impl LinePlot {
         fig.push(Item::Clip { x: left as f32, y: top as f32, w: pw as f32, h: ph as f32, items });
         fig.rect(left as f32, top as f32, pw as f32, ph as f32, None, Some((Rgba::BLACK, 1.2)));
         // legend
-        let entries: Vec<(usize, &Series)> = self.series.iter().enumerate().filter(|(_, s)| !s.label.is_empty()).collect();
+        let entries: Vec<(usize, &Series)> =
+            self.series.iter().enumerate().filter(|(_, s)| !s.label.is_empty()).collect();
         if entries.is_empty() {
             if self.series.iter().all(|s| s.points.iter().all(|p| !(p.0.is_finite() && p.1.is_finite()))) {
                 fig.text(
@@ -264,7 +265,12 @@ impl LinePlot {
         let text_w = entries.iter().map(|(_, s)| text_width(&s.label, f_tick)).fold(0.0, f32::max) as f64;
         let (bw, bh) = (lw + 18.0 + text_w + 10.0, entries.len() as f64 * line_h + 10.0);
         let m = 10.0;
-        let corners = [(right - m - bw, top + m), (left + m, top + m), (right - m - bw, bottom - m - bh), (left + m, bottom - m - bh)];
+        let corners = [
+            (right - m - bw, top + m),
+            (left + m, top + m),
+            (right - m - bw, bottom - m - bh),
+            (left + m, bottom - m - bh),
+        ];
         let mut best = (usize::MAX, 0);
         for (ci, &(cx, cy)) in corners.iter().enumerate() {
             let mut hits = 0;
@@ -283,7 +289,14 @@ impl LinePlot {
             }
         }
         let (bx, by) = corners[best.1];
-        fig.rect(bx as f32, by as f32, bw as f32, bh as f32, Some(Rgba::WHITE.with_alpha(235)), Some((Rgba::rgb(160, 160, 160), 1.0)));
+        fig.rect(
+            bx as f32,
+            by as f32,
+            bw as f32,
+            bh as f32,
+            Some(Rgba::WHITE.with_alpha(235)),
+            Some((Rgba::rgb(160, 160, 160), 1.0)),
+        );
         for (row, (k, s)) in entries.iter().enumerate() {
             let c = s.color.unwrap_or(PALETTE[k % PALETTE.len()]);
             let cy = (by + 5.0 + (row as f64 + 0.5) * line_h) as f32;
@@ -425,6 +438,8 @@ pub fn rdf_plot(curves: &[(&str, &Rdf)], diameter: f64) -> Result<Figure> {
         r_max = r_max.max(x.last().copied().unwrap_or(0.0) + 0.5 * rdf.bin_width / diameter);
         p = p.with_series(Series::from_xy(*label, &x, &rdf.g).color(PALETTE[k % 10]));
     }
+    let g_max = curves.iter().flat_map(|(_, r)| r.g.iter()).copied().filter(|g| g.is_finite()).fold(1.0, f64::max);
+    p = p.y_range(0.0, 1.05 * g_max);
     if r_max > 0.0 {
         p = p.x_range(0.0, r_max);
         p = p.with_series(Series::new("", vec![(0.0, 1.0), (r_max, 1.0)]).color(Rgba::rgb(150, 150, 150)).dashed());

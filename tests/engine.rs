@@ -63,8 +63,14 @@ fn zero_dt_leaves_state_unchanged() {
         .build()
         .unwrap();
     sim.run_steps(10).unwrap();
-    assert_eq!(sim.particles().pos(), before.pos());
-    assert_eq!(sim.particles().vel(), before.vel());
+    // Storage may have been sorted by cell: compare sphere by sphere through the ids.
+    let after = sim.particles();
+    for (k, &id) in after.ids().iter().enumerate() {
+        let j = before.index_of(id).unwrap();
+        assert_eq!(after.pos()[k], before.pos()[j]);
+        assert_eq!(after.vel()[k], before.vel()[j]);
+        assert_eq!(after.omega()[k], before.omega()[j]);
+    }
     assert_eq!(sim.time(), 0.0);
 }
 

@@ -6,7 +6,10 @@ use dryfilm_core::{
     Body, BodyForce, Domain, Environment, Error, Force, InterfaceLaw, InterfaceState, NoInterface, PairForce,
     Particles, Result, SystemView, Vec3, WallForce, WallGeom,
 };
-use dryfilm_grid::{CellGrid, PairList};
+use dryfilm_grid::{spatial_order, CellGrid, PairList};
+
+/// Storage is sorted by cell on every this-many-th Verlet rebuild (and the first).
+const SORT_EVERY_REBUILDS: u64 = 8;
 use dryfilm_integrate::advisor::{advise_dyn, AdvisorInput, DtPolicy};
 use dryfilm_integrate::{Baoab, Integrator, StepContext};
 use rayon::prelude::*;
@@ -515,6 +518,17 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
         let parallel = self.parallel();
         let env = Environment { time: self.time, interface: self.interface.state(self.time) };
         let mut stats = StepStats::default();
+        // Verlet list first: on some rebuilds the storage is sorted by cell
+        // (cache locality; it also keeps the parallel pair loop's cross-chunk
+        // traffic small). Deterministic, so results stay thread-count independent.
+        let use_pairs = self.pair.active() && n > 1;
+        if use_pairs {
+            let rebuilt = self.pair_list.update(&self.particles, &self.domain, self.pair.cutoff())?;
+            if rebuilt && self.pair_list.rebuilds() % SORT_EVERY_REBUILDS == 1 {
+                self.sort_storage()?;
+                self.pair_list.update(&self.particles, &self.domain, self.pair.cutoff())?;
+            }
+        }
         // One-body and wall laws, fused in one pass; it also zeroes the accumulators.
         {
             let p = &self.particles;
@@ -604,8 +618,7 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
             }
         }
         // The fused sphere–sphere loop.
-        if self.pair.active() && n > 1 {
-            self.pair_list.update(&self.particles, &self.domain, self.pair.cutoff())?;
+        if use_pairs {
             let ps = self.pair_list.accumulate(
                 &self.pair,
                 &self.particles,
@@ -631,6 +644,24 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
             self.many.accumulate(&sys, &q, &mut self.force, &mut self.torque)?;
         }
         self.stats = stats;
+        Ok(())
+    }
+
+    /// Reorders storage by cell (ids, histories and per-sphere state travel along).
+    fn sort_storage(&mut self) -> Result<()> {
+        let cell = 2.0 * self.particles.max_radius();
+        let order = spatial_order(&self.particles, &self.domain, cell);
+        if order.iter().enumerate().all(|(k, &o)| k == o) {
+            return Ok(());
+        }
+        self.particles.permute(&order)?;
+        let wall: Vec<W::History> = order.iter().map(|&k| self.wall_history[k]).collect();
+        self.wall_history = wall;
+        let force: Vec<Vec3> = order.iter().map(|&k| self.force[k]).collect();
+        self.force = force;
+        let torque: Vec<Vec3> = order.iter().map(|&k| self.torque[k]).collect();
+        self.torque = torque;
+        self.pair_list.invalidate();
         Ok(())
     }
 

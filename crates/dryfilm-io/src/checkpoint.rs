@@ -233,8 +233,8 @@ impl<H: History, W: History> Checkpoint<H, W> {
     /// length, ids are unique and below the next id, radii, masses and
     /// inertias are positive and positions/velocities finite; one wall
     /// history per sphere; pair keys unique and naming existing ids; forces
-    /// and torques absent or one per sphere; time, dt and the interface
-    /// record consistent.
+    /// and torques absent or one per sphere; time, dt, the reference
+    /// diameter and the interface record consistent.
     pub fn validate(&self) -> Result<()> {
         let bad = |s: String| Err(Error::Inconsistent(s));
         let p = &self.particles;
@@ -302,6 +302,9 @@ impl<H: History, W: History> Checkpoint<H, W> {
         }
         if !(self.dt.is_finite() && self.dt >= 0.0) {
             return bad(format!("dt {} is not >= 0 and finite", self.dt));
+        }
+        if n > 0 && !(self.diameter.is_finite() && self.diameter > 0.0) {
+            return bad(format!("reference diameter {} is not positive and finite", self.diameter));
         }
         if self.interface.time.to_bits() != self.time.to_bits() {
             return bad(format!(

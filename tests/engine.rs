@@ -198,3 +198,39 @@ fn advisor_checks_dt_at_build() {
     assert!(ns(0.01) > 0.2 * t_r);
     assert!(sim.warnings().iter().any(|w| w.contains("Rayleigh")), "{:?}", sim.warnings());
 }
+
+/// A run restarted from a checkpoint (written to disk and read back)
+/// continues bit-identically: contact histories, wall histories, noise
+/// counter, storage order and forces all survive.
+#[test]
+fn checkpoint_restart_continues_bit_identically() {
+    let dir = std::env::temp_dir().join(format!("dryfilm-ckpt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("state.ckpt");
+    let mut a = settling_scene(150, 1, 9);
+    a.run_steps(2500).unwrap();
+    a.write_checkpoint(&path).unwrap();
+    assert!(a.stats().contacts > 0, "the checkpoint must carry contact histories");
+    a.run_steps(2500).unwrap();
+
+    let mut b = settling_scene(150, 2, 9);
+    let c = dryfilm::io::checkpoint::Checkpoint::read(&path).unwrap();
+    assert!(!c.pair_histories.is_empty());
+    b.restore(&c).unwrap();
+    assert_eq!(b.step_count(), 2500);
+    b.run_steps(2500).unwrap();
+    assert_eq!(a.particles(), b.particles());
+    assert_eq!(a.time(), b.time());
+    // A checkpoint of another force set cannot be read as this one's, and a
+    // scene with another box refuses it.
+    assert!(dryfilm::io::checkpoint::Checkpoint::<(), ()>::read(&path).is_err());
+    let mut other = Scene::new(Particles::new(), Domain::film(um(1.0), um(1.0)).unwrap())
+        .pair(HertzMindlin::paper())
+        .wall(HertzMindlinWall::paper())
+        .body(UniformForce::Force(Vec3::ZERO))
+        .integrator(Baoab::new(Langevin::paper()))
+        .build()
+        .unwrap();
+    assert!(matches!(other.restore(&c), Err(Error::Inconsistent(_))));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

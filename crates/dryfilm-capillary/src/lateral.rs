@@ -51,6 +51,8 @@
 //! Spheres that do not protrude take no part: they neither feel, exert nor
 //! hide anything.
 
+mod reuse;
+
 use crate::bessel::k0_k1;
 use crate::geometry::{nan_height, protrudes, CapillaryParams};
 use dryfilm_core::error::check_positive;
@@ -61,6 +63,11 @@ use std::f64::consts::PI;
 pub const DISTANCE_TIE_TOLERANCE: f64 = 1e-10;
 /// Gaps between covered bearing intervals narrower than this are closed [rad].
 pub const ANGLE_TOLERANCE: f64 = 1e-12;
+/// Default visibility-list rebuild threshold δ_β / r [-]: the β list is
+/// searched afresh once a protruding sphere has moved horizontally by more
+/// than this fraction of the smallest protruding radius since the last
+/// search (see [`LateralCapillary::with_rebuild_threshold`]).
+pub const DEFAULT_REBUILD_THRESHOLD: f64 = 0.05;
 
 /// Distance dependence of the lateral force.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -120,6 +127,11 @@ pub enum Screening {
 }
 
 /// Counters of the last evaluation.
+///
+/// The search counters (`visible_pairs`, `candidates`, `rings`,
+/// `closed_horizons`) describe the fresh search that built the visibility
+/// list in use: on an evaluation that reuses the list they are those of
+/// the last search.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct LateralStats {
     /// Protruding spheres.
@@ -132,6 +144,15 @@ pub struct LateralStats {
     pub rings: usize,
     /// Spheres whose horizon closed before the maximum radius.
     pub closed_horizons: usize,
+    /// The evaluation searched afresh (always, with δ_β = 0); false when it
+    /// reused the visibility list, or when fewer than two spheres protrude.
+    pub rebuilt: bool,
+    /// Evaluations served by the current visibility list, this one and the
+    /// building one included (0 without a list: δ_β = 0, or fewer than two
+    /// protruding spheres).
+    pub list_age: u64,
+    /// Pairs (i, j), i ≠ j, in the visibility list (0 without a list).
+    pub screened_pairs: usize,
 }
 
 /// A sphere visible from another, as reported by [`LateralCapillary::visible_from`].
@@ -144,6 +165,27 @@ pub struct Visible {
     /// Horizontal distance L_ij [m].
     pub distance: f64,
     /// Minimum-image separation x_j − x_i [m] (as the query reported it).
+    pub separation: Vec3,
+}
+
+/// A pair of the cached visibility list, as reported by
+/// [`LateralCapillary::screened_pairs`]: the force on `i` is
+/// `2πγ Q_i Q_j beta_i g(L̂)/L̂ · d` and on `j` is
+/// `−2πγ Q_i Q_j beta_j g(L̂)/L̂ · d`, with d the current horizontal
+/// separation x_j − x_i (the minimum image of the last search, followed
+/// continuously).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScreenedPair {
+    /// Storage index of sphere i.
+    pub i: usize,
+    /// Storage index of sphere j.
+    pub j: usize,
+    /// Ratio applied to i's force [-]: (β_ij + β_ji)/2 (symmetric
+    /// screening) or β_ij (one-sided), in [0, 1].
+    pub beta_i: f64,
+    /// Ratio applied to j's force [-]: (β_ij + β_ji)/2 or β_ji, in [0, 1].
+    pub beta_j: f64,
+    /// Horizontal separation x_j − x_i at the last search [m] (z = 0).
     pub separation: Vec3,
 }
 
@@ -170,24 +212,35 @@ struct Scratch {
 /// by the visible ratio β (see the [module docs](self)).
 ///
 /// Holds reusable scratch (per-sphere charges, candidate pool, covered
-/// arcs): after the first evaluation of a system, evaluations do not
-/// allocate unless the system grows.
+/// arcs) and the visibility list: after the first evaluation of a system,
+/// evaluations do not allocate unless the system or the list grows.
+///
+/// **Visibility-list reuse** (default on, δ_β = [`DEFAULT_REBUILD_THRESHOLD`]
+/// r): β is frozen between fresh searches, like a Verlet list; see
+/// [`with_rebuild_threshold`](Self::with_rebuild_threshold).
 ///
 /// Determinism: β_ij is a function of the minimum-image separations alone,
 /// bitwise independent of storage order and of the ring width. Forces are
 /// the same for any storage order up to floating-point summation order; in
 /// [`Screening::OneSided`] mode, with a query that reports
 /// `d = min_image(x_j − x_i)` bitwise as [`dryfilm_core::BruteForceQuery`]
-/// does, they are bitwise independent of it (each sphere sums its pairs in
-/// (distance, id) order).
+/// does, the forces of a fresh search are bitwise independent of it (each
+/// sphere sums its pairs in (distance, id) order). With reuse, the result
+/// is a bitwise function of the sequence of evaluated states (the rebuild
+/// decisions depend on it alone, not on threads or timing).
 #[derive(Clone)]
 pub struct LateralCapillary {
     params: CapillaryParams,
     law: LateralLaw,
     screening: Screening,
     max_radius: Option<f64>,
+    rebuild_threshold: f64,
+    max_list_age: u64,
     scratch: Scratch,
+    cache: reuse::VisCache,
     stats: LateralStats,
+    evaluations: u64,
+    rebuilds: u64,
 }
 
 impl std::fmt::Debug for LateralCapillary {
@@ -198,7 +251,11 @@ impl std::fmt::Debug for LateralCapillary {
             .field("law", &self.law)
             .field("screening", &self.screening)
             .field("max_radius", &self.max_radius)
+            .field("rebuild_threshold", &self.rebuild_threshold)
+            .field("max_list_age", &self.max_list_age)
             .field("stats", &self.stats)
+            .field("evaluations", &self.evaluations)
+            .field("rebuilds", &self.rebuilds)
             .finish_non_exhaustive()
     }
 }
@@ -212,15 +269,21 @@ impl Default for LateralCapillary {
 
 impl LateralCapillary {
     /// The force with the given parameters, 1/L law, symmetric screening,
-    /// maximum radius half the shorter box side.
+    /// maximum radius half the shorter box side, visibility-list reuse with
+    /// δ_β = [`DEFAULT_REBUILD_THRESHOLD`] r and no age cap.
     pub fn new(params: CapillaryParams) -> Self {
         Self {
             params,
             law: LateralLaw::InverseDistance,
             screening: Screening::Symmetric,
             max_radius: None,
+            rebuild_threshold: DEFAULT_REBUILD_THRESHOLD,
+            max_list_age: u64::MAX,
             scratch: Scratch::default(),
+            cache: reuse::VisCache::default(),
             stats: LateralStats::default(),
+            evaluations: 0,
+            rebuilds: 0,
         }
     }
 
@@ -235,12 +298,14 @@ impl LateralCapillary {
     /// and finite.
     pub fn with_law(mut self, law: LateralLaw) -> Result<Self> {
         self.law = law.validate()?;
+        self.cache.clear();
         Ok(self)
     }
 
     /// Sets the screening mode.
     pub fn with_screening(mut self, screening: Screening) -> Self {
         self.screening = screening;
+        self.cache.clear();
         self
     }
 
@@ -248,7 +313,88 @@ impl LateralCapillary {
     /// evaluation it is capped at half the shorter box side.
     pub fn with_max_radius(mut self, radius: f64) -> Result<Self> {
         self.max_radius = Some(check_positive("maximum search radius [m]", radius)?);
+        self.cache.clear();
         Ok(self)
+    }
+
+    /// Sets the visibility-list rebuild threshold `delta` = δ_β / r [-]
+    /// (≥ 0, finite; default [`DEFAULT_REBUILD_THRESHOLD`]).
+    ///
+    /// A fresh search records the screened pairs (i, j, β); later
+    /// evaluations reuse them with the **current** charges Q_i, Q_j and
+    /// separations (the force stays continuous in the positions, only β
+    /// is frozen) until one of:
+    ///
+    /// * a protruding sphere has moved horizontally (minimum image) by more
+    ///   than δ_β = `delta` × the smallest protruding radius since the
+    ///   search (a non-finite position counts as moved);
+    /// * the set of protruding spheres changes (a sphere that leaves the
+    ///   interface stops feeling and exerting force at once; one that
+    ///   reaches it takes part at once);
+    /// * the particles change (count, ids or storage order, radii) or the
+    ///   box does;
+    /// * the list has served [`with_max_list_age`](Self::with_max_list_age)
+    ///   evaluations.
+    ///
+    /// `delta = 0` searches afresh at every evaluation (no list; the
+    /// forces are then bitwise those without reuse). The evaluation that
+    /// searches afresh returns bitwise the forces of `delta = 0`.
+    pub fn with_rebuild_threshold(mut self, delta: f64) -> Result<Self> {
+        self.rebuild_threshold = dryfilm_core::error::check_non_negative("visibility rebuild threshold δ_β/r [-]", delta)?;
+        self.cache.clear();
+        Ok(self)
+    }
+
+    /// Caps the age of the visibility list: a fresh search at least every
+    /// `evaluations` evaluations (≥ 1; 1 = every evaluation; default no
+    /// cap). Errors on 0.
+    pub fn with_max_list_age(mut self, evaluations: u64) -> Result<Self> {
+        if evaluations == 0 {
+            return Err(Error::invalid("maximum visibility-list age [evaluations]", 0.0, "≥ 1"));
+        }
+        self.max_list_age = evaluations;
+        self.cache.clear();
+        Ok(self)
+    }
+
+    /// The rebuild threshold δ_β / r [-] (0: no reuse).
+    pub fn rebuild_threshold(&self) -> f64 {
+        self.rebuild_threshold
+    }
+    /// The largest number of evaluations one visibility list serves
+    /// (`u64::MAX`: no cap).
+    pub fn max_list_age(&self) -> u64 {
+        self.max_list_age
+    }
+    /// Evaluations ([`Force::accumulate`] calls that got past the input
+    /// checks) since construction.
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+    /// Evaluations that searched afresh since construction.
+    pub fn rebuilds(&self) -> u64 {
+        self.rebuilds
+    }
+
+    /// Drops the visibility list: the next evaluation searches afresh
+    /// (e.g. after a restart, to make a continued run take the same
+    /// decisions as a restarted one).
+    pub fn invalidate(&mut self) {
+        self.cache.clear();
+    }
+
+    /// The pairs of the visibility list in use, with the ratios applied to
+    /// each side (empty without a list: δ_β = 0, fewer than two protruding
+    /// spheres, or before the first evaluation). Diagnostic.
+    pub fn screened_pairs(&self) -> impl ExactSizeIterator<Item = ScreenedPair> + '_ {
+        let links = if self.cache.valid { &self.cache.links[..] } else { &[] };
+        links.iter().map(|l| ScreenedPair {
+            i: l.a as usize,
+            j: l.b as usize,
+            beta_i: l.beta_a,
+            beta_j: l.beta_b,
+            separation: Vec3::new(l.dx, l.dy, 0.0),
+        })
     }
 
     /// The capillary parameters.
@@ -541,21 +687,37 @@ impl Force for LateralCapillary {
                 torque.len()
             )));
         }
-        self.stats = LateralStats::default();
         let protruding = self.prepare(sys)?;
-        self.stats.protruding = protruding;
         if protruding < 2 {
+            self.evaluations += 1;
+            self.cache.clear();
+            self.stats = LateralStats { protruding, ..LateralStats::default() };
             return Ok(());
         }
         let w = ring_width(q)?;
-        let max_r = self.effective_max_radius(sys.domain.lx(), sys.domain.ly());
+        self.evaluations += 1;
         let two_pi_gamma = 2.0 * PI * self.params.surface_tension();
         let law = self.law;
+        let reuse = self.rebuild_threshold > 0.0;
+        if reuse && self.cache.reusable(sys, &self.scratch.protr, self.max_list_age) {
+            self.cache.evaluate(&self.scratch.charge, law, two_pi_gamma, force);
+            self.stats.protruding = protruding;
+            self.stats.rebuilt = false;
+            self.stats.list_age = self.cache.age;
+            self.stats.screened_pairs = self.cache.links.len();
+            return Ok(());
+        }
+        // fresh search (recording the visibilities when the list is reused later)
+        self.rebuilds += 1;
+        let max_r = self.effective_max_radius(sys.domain.lx(), sys.domain.ly());
         let symmetric = self.screening == Screening::Symmetric;
         let radius = sys.particles.radius();
         let Scratch { charge, protr, pool, arcs } = &mut self.scratch;
+        let directed = &mut self.cache.directed;
+        directed.clear();
+        let record = reuse && n <= u32::MAX as usize;
         let ctx = Ctx { protr, radius, ids: sys.particles.ids(), max_r, w };
-        let mut stats = self.stats;
+        let mut stats = LateralStats { protruding, rebuilt: true, ..LateralStats::default() };
         for i in 0..n {
             if !ctx.protr[i] {
                 continue;
@@ -563,6 +725,9 @@ impl Force for LateralCapillary {
             let qi = charge[i];
             let ri = radius[i];
             search(&ctx, q, i, pool, arcs, &mut stats, |c, beta| {
+                if record {
+                    directed.push(reuse::Directed { i: i as u32, j: c.j as u32, beta, dx: c.dx, dy: c.dy });
+                }
                 let qq = qi * charge[c.j];
                 if qq == 0.0 {
                     return;
@@ -578,6 +743,13 @@ impl Force for LateralCapillary {
                     force[i] += v;
                 }
             });
+        }
+        if record {
+            self.cache.build(sys, &self.scratch.protr, symmetric, self.rebuild_threshold);
+            stats.list_age = self.cache.age;
+            stats.screened_pairs = self.cache.links.len();
+        } else {
+            self.cache.clear();
         }
         self.stats = stats;
         Ok(())

@@ -63,7 +63,7 @@ pub use geometry::{
     WATER_AIR_DENSITY_DIFFERENCE, WATER_SURFACE_TENSION,
 };
 pub use lateral::{
-    LateralCapillary, LateralLaw, LateralPair, LateralStats, Screening, Visible, ANGLE_TOLERANCE,
-    DISTANCE_TIE_TOLERANCE,
+    LateralCapillary, LateralLaw, LateralPair, LateralStats, ScreenedPair, Screening, Visible, ANGLE_TOLERANCE,
+    DEFAULT_REBUILD_THRESHOLD, DISTANCE_TIE_TOLERANCE,
 };
 pub use vertical::VerticalCapillary;

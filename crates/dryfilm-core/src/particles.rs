@@ -166,6 +166,10 @@ impl Particles {
     pub fn omega_mut(&mut self) -> &mut [Vec3] {
         &mut self.omega
     }
+    /// The id the next pushed particle will get.
+    pub fn next_id(&self) -> ParticleId {
+        self.next_id
+    }
     /// Largest radius [m] (0 when empty).
     pub fn max_radius(&self) -> f64 {
         self.radius.iter().copied().fold(0.0, f64::max)

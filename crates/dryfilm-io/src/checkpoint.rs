@@ -44,7 +44,7 @@ use std::path::Path;
 pub const CHECKPOINT_MAGIC: [u8; 8] = *b"DRYFCKPT";
 /// The format version this crate writes (and the only one it reads).
 pub const CHECKPOINT_VERSION: u32 = 1;
-/// Size of the fixed header before the payload [bytes].
+/// Size of the fixed header before the payload \[bytes\].
 pub const HEADER_LEN: usize = 28;
 
 /// What a checkpoint records about the interface: the law itself is code,
@@ -52,9 +52,9 @@ pub const HEADER_LEN: usize = 28;
 /// check on restart ([`Checkpoint::check_interface`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct InterfaceRecord {
-    /// Time at which the state was taken [s] (the checkpoint's time).
+    /// Time at which the state was taken \[s\] (the checkpoint's time).
     pub time: f64,
-    /// Film thickness h(time) [m] (`+∞` without interface).
+    /// Film thickness h(time) \[m\] (`+∞` without interface).
     pub height: f64,
     /// dh/dt at that time [m/s].
     pub velocity: f64,
@@ -63,7 +63,7 @@ pub struct InterfaceRecord {
 }
 
 impl InterfaceRecord {
-    /// Records the state of `law` at time `t` [s].
+    /// Records the state of `law` at time `t` \[s\].
     pub fn from_law(law: &dyn InterfaceLaw, t: f64, description: impl Into<String>) -> Self {
         Self { time: t, height: law.height(t), velocity: law.velocity(t), law: description.into() }
     }
@@ -84,9 +84,9 @@ pub struct Checkpoint<H, W> {
     pub wall_histories: Vec<W>,
     /// Steps taken.
     pub step: u64,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub time: f64,
-    /// Time step [s].
+    /// Time step \[s\].
     pub dt: f64,
     /// Seed of the Brownian noise.
     pub seed: u64,
@@ -96,9 +96,9 @@ pub struct Checkpoint<H, W> {
     pub integrator: String,
     /// The box.
     pub domain: Domain,
-    /// Reference diameter d for h/d [m].
+    /// Reference diameter d for h/d \[m\].
     pub diameter: f64,
-    /// Systematic forces at this state [N], in storage order (empty: not stored, recompute).
+    /// Systematic forces at this state \[N\], in storage order (empty: not stored, recompute).
     pub forces: Vec<Vec3>,
     /// Systematic torques at this state [N m], in storage order (empty: not stored).
     pub torques: Vec<Vec3>,
@@ -110,8 +110,8 @@ pub struct Checkpoint<H, W> {
 }
 
 impl<H: History, W: History> Checkpoint<H, W> {
-    /// A checkpoint of `particles` in `domain` at `step`, `time` [s] with
-    /// time step `dt` [s] and noise `seed`; no histories, interface `+∞`,
+    /// A checkpoint of `particles` in `domain` at `step`, `time` \[s\] with
+    /// time step `dt` \[s\] and noise `seed`; no histories, interface `+∞`,
     /// integrator name empty, diameter = mean diameter; fill in the rest.
     pub fn new(particles: Particles, domain: Domain, step: u64, time: f64, dt: f64, seed: u64) -> Self {
         let n = particles.len();
@@ -331,12 +331,9 @@ impl<H: History, W: History> Checkpoint<H, W> {
     }
 }
 
-/// The `next_id` field of `p`, read through its serde representation
-/// (`Particles` has no getter for it); `None` if the field is not found.
+/// The `next_id` field of `p`.
 fn next_id(p: &Particles) -> Option<ParticleId> {
-    // serde_json's Value keeps field names; cheap enough for a check (O(N)).
-    let v = serde_json::to_value(p).ok()?;
-    v.get("next_id")?.as_u64().and_then(|x| ParticleId::try_from(x).ok())
+    Some(p.next_id())
 }
 
 /// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320) of `data`.

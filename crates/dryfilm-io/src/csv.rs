@@ -229,7 +229,7 @@ pub fn parse_csv(text: &str, source: &str) -> Result<TimeSeries> {
     Ok(ts)
 }
 
-/// Translational kinetic temperature T = Σ m v² / (3 N k_B) [K] (NaN without particles).
+/// Translational kinetic temperature T = Σ m v² / (3 N k_B) \[K\] (NaN without particles).
 pub fn kinetic_temperature(p: &Particles) -> f64 {
     if p.is_empty() {
         return f64::NAN;

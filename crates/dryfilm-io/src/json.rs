@@ -85,16 +85,16 @@ pub struct LayerSummary {
 pub struct FilmSummary {
     /// Steps taken.
     pub step: u64,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     #[serde(with = "nan_as_null")]
     pub time_s: f64,
-    /// Film thickness [m] (`null` without interface).
+    /// Film thickness \[m\] (`null` without interface).
     #[serde(with = "nan_as_null")]
     pub h_m: f64,
     /// h/d [-].
     #[serde(with = "nan_as_null")]
     pub h_over_d: f64,
-    /// Reference diameter d [m].
+    /// Reference diameter d \[m\].
     #[serde(with = "nan_as_null")]
     pub diameter_m: f64,
     /// Number of spheres.
@@ -104,7 +104,7 @@ pub struct FilmSummary {
     /// Fraction of spheres in layer 1 [-].
     #[serde(with = "nan_as_null")]
     pub fraction_on_substrate: f64,
-    /// Translational kinetic temperature [K].
+    /// Translational kinetic temperature \[K\].
     #[serde(with = "nan_as_null")]
     pub kinetic_temperature_k: f64,
     /// Largest overlap / radius [-].

@@ -87,9 +87,9 @@ pub struct SceneFile {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BoxSection {
-    /// Box length in x [nm], > 0.
+    /// Box length in x \[nm\], > 0.
     pub lx_nm: f64,
-    /// Box length in y [nm], > 0.
+    /// Box length in y \[nm\], > 0.
     pub ly_nm: f64,
 }
 
@@ -112,9 +112,9 @@ pub struct ParticlesSection {
 pub struct RandomParticles {
     /// Number of spheres, ≥ 1.
     pub count: usize,
-    /// Sphere radius [nm], > 0.
+    /// Sphere radius \[nm\], > 0.
     pub radius_nm: f64,
-    /// Thickness of the slab the centres are placed in [nm], ≥ 2 radius and
+    /// Thickness of the slab the centres are placed in \[nm\], ≥ 2 radius and
     /// at most the initial interface height.
     pub film_thickness_nm: f64,
     /// Seed of the placement's random stream (default 0).
@@ -123,7 +123,7 @@ pub struct RandomParticles {
     /// Hard-sphere Monte Carlo sweeps (default 500).
     #[serde(default = "default_sweeps")]
     pub sweeps: usize,
-    /// Smallest surface gap between spheres and to the slab faces [nm], ≥ 0 (default 0).
+    /// Smallest surface gap between spheres and to the slab faces \[nm\], ≥ 0 (default 0).
     #[serde(default)]
     pub clearance_nm: f64,
     /// Species index of the spheres (default 0).
@@ -139,13 +139,13 @@ fn default_sweeps() -> usize {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExplicitSphere {
-    /// Centre x [nm] (wrapped into the box).
+    /// Centre x \[nm\] (wrapped into the box).
     pub x_nm: f64,
-    /// Centre y [nm] (wrapped into the box).
+    /// Centre y \[nm\] (wrapped into the box).
     pub y_nm: f64,
-    /// Centre height above the substrate z [nm], ≥ 0.
+    /// Centre height above the substrate z \[nm\], ≥ 0.
     pub z_nm: f64,
-    /// Radius [nm], > 0.
+    /// Radius \[nm\], > 0.
     pub radius_nm: f64,
     /// Species index (default 0).
     #[serde(default)]
@@ -153,11 +153,11 @@ pub struct ExplicitSphere {
 }
 
 impl ExplicitSphere {
-    /// Centre [m].
+    /// Centre \[m\].
     pub fn position(&self) -> Vec3 {
         Vec3::new(nm(self.x_nm), nm(self.y_nm), nm(self.z_nm))
     }
-    /// Radius [m].
+    /// Radius \[m\].
     pub fn radius(&self) -> f64 {
         nm(self.radius_nm)
     }
@@ -179,7 +179,7 @@ pub struct MaterialsSection {
 pub struct MaterialSpec {
     /// Density ρ [kg/m³], > 0 (default 2200, silica).
     pub density_kg_per_m3: f64,
-    /// Young's modulus E [GPa], > 0 (default 73).
+    /// Young's modulus E \[GPa\], > 0 (default 73).
     #[serde(rename = "youngs_modulus_GPa")]
     pub youngs_modulus_gpa: f64,
     /// Poisson's ratio ν [-], in (−1, 0.5) (default 0.17).
@@ -292,10 +292,10 @@ pub enum VdwForm {
 pub struct DlvoSection {
     /// Switch (default true).
     pub enabled: bool,
-    /// Particle zeta potential ζ [mV], |ζ| ≤ 1000 (default −50, the paper).
+    /// Particle zeta potential ζ \[mV\], |ζ| ≤ 1000 (default −50, the paper).
     #[serde(rename = "zeta_mV")]
     pub zeta_mv: f64,
-    /// Substrate zeta potential [mV], |ζ| ≤ 1000 (default −50, assumed).
+    /// Substrate zeta potential \[mV\], |ζ| ≤ 1000 (default −50, assumed).
     #[serde(rename = "substrate_zeta_mV")]
     pub substrate_zeta_mv: f64,
     /// Salt concentration [mol/L], in (0, 10] (default 1e-3, assumed).
@@ -305,13 +305,13 @@ pub struct DlvoSection {
     pub valency: u32,
     /// Relative permittivity ε_r [-], ≥ 1 (default 80.2, assumed).
     pub relative_permittivity: f64,
-    /// Sphere–solvent–sphere Hamaker constant A [J], |A| ≤ 1e-16 (default 0.8e-20, assumed).
+    /// Sphere–solvent–sphere Hamaker constant A \[J\], |A| ≤ 1e-16 (default 0.8e-20, assumed).
     #[serde(rename = "hamaker_J")]
     pub hamaker_j: f64,
-    /// Sphere–solvent–substrate Hamaker constant [J], |A| ≤ 1e-16 (default 0.8e-20, assumed).
+    /// Sphere–solvent–substrate Hamaker constant \[J\], |A| ≤ 1e-16 (default 0.8e-20, assumed).
     #[serde(rename = "hamaker_substrate_J")]
     pub hamaker_substrate_j: f64,
-    /// Van der Waals gap clamp H_min [nm], > 0 (default 0.4, assumed).
+    /// Van der Waals gap clamp H_min \[nm\], > 0 (default 0.4, assumed).
     pub h_min_nm: f64,
     /// Van der Waals expression (default `small-gap`).
     pub vdw_form: VdwForm,
@@ -379,7 +379,7 @@ pub struct CapillarySection {
     /// Surface tension γ [mN/m], > 0 (default 72.75, water at 20 °C, assumed).
     #[serde(rename = "surface_tension_mN_per_m")]
     pub surface_tension_mn_per_m: f64,
-    /// Contact angle θ [deg], in [0, 180] (default 60, the paper).
+    /// Contact angle θ \[deg\], in [0, 180] (default 60, the paper).
     pub contact_angle_deg: f64,
     /// Vertical capillary force on (default true).
     pub vertical: bool,
@@ -391,7 +391,7 @@ pub struct CapillarySection {
     pub closure: Closure,
     /// Lateral distance law (default `inverse-distance`).
     pub lateral_law: LateralLaw,
-    /// Capillary length 1/q [mm], > 0, used by the `k0` closure and the
+    /// Capillary length 1/q \[mm\], > 0, used by the `k0` closure and the
     /// `bessel-k1` law (default 2.72, water: √(γ/(Δρ g))).
     pub capillary_length_mm: f64,
 }
@@ -417,7 +417,7 @@ impl CapillarySection {
     pub fn surface_tension(&self) -> f64 {
         mn_per_m(self.surface_tension_mn_per_m)
     }
-    /// Contact angle [rad].
+    /// Contact angle \[rad\].
     pub fn contact_angle(&self) -> f64 {
         self.contact_angle_deg.to_radians()
     }
@@ -428,15 +428,15 @@ impl CapillarySection {
 }
 
 impl DlvoSection {
-    /// Particle zeta potential [V].
+    /// Particle zeta potential \[V\].
     pub fn zeta(&self) -> f64 {
         self.zeta_mv * 1e-3
     }
-    /// Substrate zeta potential [V].
+    /// Substrate zeta potential \[V\].
     pub fn substrate_zeta(&self) -> f64 {
         self.substrate_zeta_mv * 1e-3
     }
-    /// Van der Waals gap clamp [m].
+    /// Van der Waals gap clamp \[m\].
     pub fn h_min(&self) -> f64 {
         nm(self.h_min_nm)
     }
@@ -508,7 +508,7 @@ impl SchemeName {
 pub struct IntegratorSection {
     /// Scheme (default `baoab`; the paper used `explicit-euler`).
     pub scheme: SchemeName,
-    /// Time step [ns], > 0 (default 0.01, the paper).
+    /// Time step \[ns\], > 0 (default 0.01, the paper).
     pub dt_ns: f64,
 }
 
@@ -534,7 +534,7 @@ pub struct InterfaceSection {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ConstantRate {
-    /// Initial film thickness h0 [nm], > 0.
+    /// Initial film thickness h0 \[nm\], > 0.
     pub h0_nm: f64,
     /// Evaporation rate v_e [mm/s], ≥ 0.
     pub rate_mm_per_s: f64,
@@ -544,7 +544,7 @@ pub struct ConstantRate {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Tabulated {
-    /// Points `[t_us, h_nm]`: time [µs] strictly increasing, thickness [nm] ≥ 0;
+    /// Points `[t_us, h_nm]`: time \[µs\] strictly increasing, thickness \[nm\] ≥ 0;
     /// h is held constant before the first and after the last point.
     pub points_us_nm: Vec<[f64; 2]>,
 }
@@ -554,7 +554,7 @@ pub struct Tabulated {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RunSection {
-    /// Simulated time to stop at [µs], > 0.
+    /// Simulated time to stop at \[µs\], > 0.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub end_time_us: Option<f64>,
     /// Stop when h/d falls to this value or below [-], ≥ 0.
@@ -610,6 +610,35 @@ impl Default for OutputSection {
     }
 }
 
+/// Rewrites `key = 0.000000000000000000008`-style values (the TOML
+/// writer never uses exponents) as `key = 8e-21`; the value is unchanged
+/// (shortest round-trip form).
+fn scientific_floats(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut in_multiline = false; // inside a multi-line string: leave alone
+    for line in text.lines() {
+        let was_inside = in_multiline;
+        if (line.matches("\"\"\"").count() + line.matches("'''").count()) % 2 == 1 {
+            in_multiline = !in_multiline;
+        }
+        if was_inside || in_multiline {
+            out.push_str(line);
+            out.push('\n');
+            continue;
+        }
+        let rewritten = line.split_once(" = ").and_then(|(key, value)| {
+            let simple_key = !key.is_empty() && key.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+            let numeric = value.contains('.') && value.chars().all(|c| c.is_ascii_digit() || c == '.' || c == '-');
+            let x: f64 = value.parse().ok()?;
+            let a = x.abs();
+            (simple_key && numeric && a != 0.0 && !(1e-4..1e15).contains(&a)).then(|| format!("{key} = {x:e}"))
+        });
+        out.push_str(rewritten.as_deref().unwrap_or(line));
+        out.push('\n');
+    }
+    out
+}
+
 /// An error for the `k`-th entry of a list field.
 fn entry_err(field: &str, k: usize, value: f64, range: &str) -> Error {
     Error::Inconsistent(format!("invalid parameter `{field}[{k}]` = {value}: must be {range}"))
@@ -631,6 +660,7 @@ impl SceneFile {
     pub fn to_toml_string(&self) -> Result<String> {
         let body =
             toml::to_string(self).map_err(|e| Error::Inconsistent(format!("cannot write scene as TOML: {e}")))?;
+        let body = scientific_floats(&body);
         Ok(format!(
             "# dryfilm scene file (format_version {SCENE_FORMAT_VERSION}); the unit of each value is in its key name.\n\
              # Schema: docs/parts/io.md.\n\n{body}"
@@ -919,7 +949,7 @@ impl SceneFile {
         Ok(())
     }
 
-    /// The box as a film [`Domain`] [m].
+    /// The box as a film [`Domain`] \[m\].
     pub fn domain(&self) -> Result<Domain> {
         Domain::film(nm(self.domain.lx_nm), nm(self.domain.ly_nm))
     }
@@ -943,17 +973,17 @@ impl SceneFile {
         }
     }
 
-    /// Time step [s].
+    /// Time step \[s\].
     pub fn dt(&self) -> f64 {
         ns(self.integrator.dt_ns)
     }
 
-    /// End time [s], when given.
+    /// End time \[s\], when given.
     pub fn end_time(&self) -> Option<f64> {
         self.run.end_time_us.map(us)
     }
 
-    /// Radii of the spheres to create [m], in order (recipe or explicit list).
+    /// Radii of the spheres to create \[m\], in order (recipe or explicit list).
     pub fn radii(&self) -> Vec<f64> {
         match &self.particles.random {
             Some(r) => vec![nm(r.radius_nm); r.count],
@@ -961,7 +991,7 @@ impl SceneFile {
         }
     }
 
-    /// Reference diameter d for h/d [m]: twice the mean radius.
+    /// Reference diameter d for h/d \[m\]: twice the mean radius.
     pub fn diameter(&self) -> f64 {
         let r = self.radii();
         if r.is_empty() {

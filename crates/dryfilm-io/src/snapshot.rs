@@ -13,13 +13,13 @@ use dryfilm_core::{Domain, Particles};
 pub struct Snapshot<'a> {
     /// Steps taken so far.
     pub step: u64,
-    /// Simulated time t [s].
+    /// Simulated time t \[s\].
     pub time: f64,
-    /// Time step dt [s] (NaN when unknown).
+    /// Time step dt \[s\] (NaN when unknown).
     pub dt: f64,
-    /// Film thickness h [m] (height of the gas–liquid interface; `+∞` without interface).
+    /// Film thickness h \[m\] (height of the gas–liquid interface; `+∞` without interface).
     pub height: f64,
-    /// Reference sphere diameter d [m] used for h/d.
+    /// Reference sphere diameter d \[m\] used for h/d.
     pub diameter: f64,
     /// The particles (storage order; ids identify them).
     pub particles: &'a Particles,
@@ -32,7 +32,7 @@ pub struct Snapshot<'a> {
 }
 
 impl<'a> Snapshot<'a> {
-    /// A snapshot at `step`, time `time` [s] and film thickness `height` [m];
+    /// A snapshot at `step`, time `time` \[s\] and film thickness `height` \[m\];
     /// the reference diameter is the particles' mean diameter (NaN when there
     /// are none), `dt` and `max_overlap_ratio` are NaN and `contacts` `None`.
     pub fn new(step: u64, time: f64, height: f64, particles: &'a Particles, domain: &'a Domain) -> Self {
@@ -49,13 +49,13 @@ impl<'a> Snapshot<'a> {
         }
     }
 
-    /// The same snapshot with reference diameter `d` [m].
+    /// The same snapshot with reference diameter `d` \[m\].
     pub fn with_diameter(mut self, d: f64) -> Self {
         self.diameter = d;
         self
     }
 
-    /// The same snapshot with time step `dt` [s].
+    /// The same snapshot with time step `dt` \[s\].
     pub fn with_dt(mut self, dt: f64) -> Self {
         self.dt = dt;
         self
@@ -74,7 +74,7 @@ impl<'a> Snapshot<'a> {
     }
 }
 
-/// Mean diameter 2⟨r⟩ [m] of `p` (NaN when empty).
+/// Mean diameter 2⟨r⟩ \[m\] of `p` (NaN when empty).
 pub(crate) fn mean_diameter(p: &Particles) -> f64 {
     if p.is_empty() {
         f64::NAN

@@ -18,7 +18,7 @@
 //!   `L` logical), `pbc` (periodic in x, y, z), and dryfilm's keys: `step`
 //!   (an integer; every other number is written as a real, e.g. `1500.0`, so
 //!   that type-inferring readers always see a float),
-//!   `time` [s], `dt` [s], `h` (film thickness, in the length unit),
+//!   `time` \[s\], `dt` \[s\], `h` (film thickness, in the length unit),
 //!   `diameter` (reference d), `h_over_d`, `length_unit`, `velocity_unit`,
 //!   `time_unit`, `species_names` (the name of species 0, 1, … in order) and
 //!   `program`. Strings are quoted. A key whose value is unknown (NaN, or
@@ -311,7 +311,7 @@ impl XyzWriter {
         Ok(())
     }
 
-    /// Appends a frame at `step`, time `time` [s], film thickness `h` [m]
+    /// Appends a frame at `step`, time `time` \[s\], film thickness `h` \[m\]
     /// (reference diameter: the mean diameter).
     pub fn write_frame(&mut self, step: u64, time: f64, h: f64, particles: &Particles, domain: &Domain) -> Result<()> {
         self.write(&Snapshot::new(step, time, h, particles, domain))
@@ -357,7 +357,7 @@ pub struct ExtraProperty {
 pub struct XyzFrame {
     /// Every `key=value` pair of the comment line, in order, values unquoted.
     pub info: Vec<(String, String)>,
-    /// Cell vectors a, b, c (row by row) [m], when `Lattice` is given.
+    /// Cell vectors a, b, c (row by row) \[m\], when `Lattice` is given.
     pub lattice: Option<[f64; 9]>,
     /// Periodicity in x, y, z.
     pub pbc: [bool; 3],
@@ -365,13 +365,13 @@ pub struct XyzFrame {
     pub unit: LengthUnit,
     /// `step`, when given.
     pub step: Option<u64>,
-    /// `time` [s], when given.
+    /// `time` \[s\], when given.
     pub time: Option<f64>,
-    /// Time step `dt` [s], when given.
+    /// Time step `dt` \[s\], when given.
     pub dt: Option<f64>,
-    /// Film thickness `h` [m], when given.
+    /// Film thickness `h` \[m\], when given.
     pub height: Option<f64>,
-    /// Reference diameter `diameter` [m], when given.
+    /// Reference diameter `diameter` \[m\], when given.
     pub diameter: Option<f64>,
     /// Species name of each particle.
     pub species_names: Vec<String>,
@@ -379,9 +379,9 @@ pub struct XyzFrame {
     /// header's `species_names` list, or (without that key) in the order of
     /// first appearance.
     pub species: Vec<u16>,
-    /// Centres [m].
+    /// Centres \[m\].
     pub pos: Vec<Vec3>,
-    /// Radii [m] (`radius` column).
+    /// Radii \[m\] (`radius` column).
     pub radius: Option<Vec<f64>>,
     /// Stable ids (`id` column).
     pub id: Option<Vec<u32>>,
@@ -554,7 +554,7 @@ pub fn parse_comment_line(line: &str) -> std::result::Result<Vec<(String, String
     Ok(out)
 }
 
-/// Parses a double-quoted string starting at `c[i] == '"'`; returns the
+/// Parses a double-quoted string starting at `c\[i\] == '"'`; returns the
 /// unescaped content and the index after the closing quote.
 fn quoted(c: &[char], i: usize) -> std::result::Result<(String, usize), String> {
     let mut s = String::new();

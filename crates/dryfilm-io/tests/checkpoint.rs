@@ -36,7 +36,14 @@ fn f64_bits(c: &Checkpoint<H, W>) -> Vec<u64> {
     let p = &c.particles;
     let mut v: Vec<u64> = Vec::new();
     let mut push3 = |x: &Vec3| v.extend([x.x.to_bits(), x.y.to_bits(), x.z.to_bits()]);
-    p.pos().iter().chain(p.vel()).chain(p.omega()).chain(&c.forces).chain(&c.torques).chain(&c.wall_histories).for_each(&mut push3);
+    p.pos()
+        .iter()
+        .chain(p.vel())
+        .chain(p.omega())
+        .chain(&c.forces)
+        .chain(&c.torques)
+        .chain(&c.wall_histories)
+        .for_each(&mut push3);
     c.pair_histories.iter().for_each(|(_, (x, _))| push3(x));
     v.extend(p.radius().iter().chain(p.mass()).chain(p.inertia()).map(|x| x.to_bits()));
     v.extend([c.time.to_bits(), c.dt.to_bits(), c.interface.height.to_bits(), c.interface.velocity.to_bits()]);
@@ -193,10 +200,13 @@ fn inconsistent_states_are_refused_on_write_and_read() {
     type Case = (&'static str, Box<dyn Fn(&mut Checkpoint<H, W>)>);
     let cases: Vec<Case> = vec![
         ("wall histories", Box::new(|c| c.wall_histories.pop().map(|_| ()).unwrap_or(()))),
-        ("appears twice", Box::new(|c| {
-            let d = c.pair_histories[0];
-            c.pair_histories.push(d);
-        })),
+        (
+            "appears twice",
+            Box::new(|c| {
+                let d = c.pair_histories[0];
+                c.pair_histories.push(d);
+            }),
+        ),
         ("does not name two existing particles", {
             let id = ids[0];
             Box::new(move |c| c.pair_histories.push((pair_key(id, 4000), Default::default())))
@@ -204,10 +214,13 @@ fn inconsistent_states_are_refused_on_write_and_read() {
         ("forces", Box::new(|c| c.forces.truncate(2))),
         ("torques", Box::new(|c| c.torques.push(Vec3::ZERO))),
         ("dt", Box::new(|c| c.dt = -1.0)),
-        ("time", Box::new(|c| {
-            c.time = f64::NAN;
-            c.interface.time = f64::NAN;
-        })),
+        (
+            "time",
+            Box::new(|c| {
+                c.time = f64::NAN;
+                c.interface.time = f64::NAN;
+            }),
+        ),
         ("interface record time", Box::new(|c| c.interface.time = 0.0)),
         ("diameter", Box::new(|c| c.diameter = 0.0)),
         ("not finite", Box::new(|c| c.particles.pos_mut()[1] = Vec3::new(f64::INFINITY, 0.0, 0.0))),

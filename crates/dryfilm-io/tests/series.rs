@@ -14,7 +14,8 @@ fn generic_writer_round_trips_rows_and_flushes_each() {
     let dir = temp_dir("csv-generic");
     let path = dir.join("sub/ts.csv");
     let mut w = CsvWriter::create(&path, &["t_s", "h_m", "count"]).unwrap();
-    let rows = [[0.0, 1.5e-7, 841.0], [1e-8, 1.499e-7, 840.0], [2e-8, f64::NAN, f64::INFINITY], [1.0 / 3.0, -0.0, 1e300]];
+    let rows =
+        [[0.0, 1.5e-7, 841.0], [1e-8, 1.499e-7, 840.0], [2e-8, f64::NAN, f64::INFINITY], [1.0 / 3.0, -0.0, 1e300]];
     for (k, r) in rows.iter().enumerate() {
         w.write_row(r).unwrap();
         // flushed: the file already holds the header and k + 1 rows
@@ -156,7 +157,8 @@ fn json_summary_round_trip_with_nan() {
     let dir = temp_dir("json");
     let (p, domain) = triangular_monolayer(8, 8, 25e-9);
     let s = Snapshot::new(1_500_000, 15e-6, 0.0, &p, &domain);
-    let sum = FilmSummary::from_snapshot(&s, &Default::default()).unwrap().with_extra("scene", "paper-monolayer").unwrap();
+    let sum =
+        FilmSummary::from_snapshot(&s, &Default::default()).unwrap().with_extra("scene", "paper-monolayer").unwrap();
     assert!(sum.max_overlap_ratio.is_nan());
     assert_eq!(sum.layers.len(), 1);
     assert_eq!(sum.layers[0].count, 64);

@@ -58,9 +58,7 @@ fn write_read_round_trip_every_unit() {
         assert!(rel_close(d.lx(), domain.lx(), 1e-15) && rel_close(d.ly(), domain.ly(), 1e-15));
         assert!(d.has_substrate());
         let om = f.omega.as_ref().unwrap();
-        for i in 0..p.len() {
-            assert_eq!(om[i], p.omega()[i], "omega is written in rad/s, exactly");
-        }
+        assert_eq!(om.as_slice(), p.omega(), "omega is written in rad/s, exactly");
         assert_eq!(frames[1].step, Some(43));
     }
 }

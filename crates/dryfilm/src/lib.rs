@@ -19,12 +19,14 @@
 //! | [`capillary`] | dryfilm-capillary | vertical and lateral capillary forces |
 //! | [`integrate`] | dryfilm-integrate | integrators, noise, time-step advisor |
 //! | [`analysis`] | dryfilm-analysis | layers, Voronoi, IOF, ψ6, g(r) |
+//! | [`io`] | dryfilm-io | XYZ, CSV, JSON, checkpoints, scene files, pictures |
 //!
 //! Units: SI `f64` everywhere; helpers such as [`units::nm`] read like the paper.
 #![warn(missing_docs)]
 
 pub mod forces;
 pub mod observe;
+pub mod outputs;
 pub mod placement;
 pub mod sim;
 
@@ -36,6 +38,7 @@ pub use dryfilm_core::{units, Domain, Error, Material, Particles, Result, Solven
 pub use dryfilm_dlvo as dlvo;
 pub use dryfilm_grid as grid;
 pub use dryfilm_integrate as integrate;
+pub use dryfilm_io as io;
 pub use observe::{Frame, Observer};
 pub use placement::FilmPacking;
 pub use sim::{BadState, RunSummary, Scene, Simulation, StepStats};

@@ -8,10 +8,11 @@ use dryfilm_core::{
 };
 use dryfilm_grid::{spatial_order, CellGrid, PairList};
 
-/// Storage is sorted by cell on every this-many-th Verlet rebuild (and the first).
-const SORT_EVERY_REBUILDS: u64 = 8;
+/// Storage is sorted by cell every this many steps (and at the start).
+const SORT_EVERY_STEPS: u64 = 1000;
 use dryfilm_integrate::advisor::{advise_dyn, AdvisorInput, DtPolicy};
 use dryfilm_integrate::{Baoab, Integrator, StepContext};
+use dryfilm_io::checkpoint::{Checkpoint, InterfaceRecord};
 use rayon::prelude::*;
 use std::sync::Arc;
 
@@ -385,6 +386,80 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
         self.pair_list.history(a, b)
     }
 
+    /// The whole dynamic state: particles (storage order), pair and wall
+    /// histories, step, time, dt, seed, the interface state, the integrator
+    /// name and the current forces. The laws, the interface law and the
+    /// integrator are code: a restart builds the same scene and calls
+    /// [`restore`](Self::restore).
+    pub fn checkpoint(&self) -> Checkpoint<P::History, W::History> {
+        let mut c = Checkpoint::new(self.particles.clone(), self.domain, self.step, self.time, self.dt, self.seed);
+        c.pair_histories = self.pair_list.histories();
+        c.wall_histories = self.wall_history.clone();
+        c.interface = InterfaceRecord::from_law(self.interface.as_ref(), self.time, "");
+        c.integrator = self.integrator.name().to_string();
+        c.diameter = self.diameter;
+        c.forces = self.force.clone();
+        c.torques = self.torque.clone();
+        c
+    }
+
+    /// Writes [`checkpoint`](Self::checkpoint) atomically (temp file + rename) to `path`.
+    pub fn write_checkpoint(&self, path: impl AsRef<std::path::Path>) -> Result<()> {
+        self.checkpoint().write_atomic(path)
+    }
+
+    /// Continues from a checkpoint: replaces the state by the checkpoint's
+    /// and keeps this simulation's laws, interface law, integrator and
+    /// observers. The run then continues bit-identically to the one that
+    /// wrote the checkpoint. Errors when the checkpoint does not fit this
+    /// scene (integrator, domain, interface law, array lengths).
+    pub fn restore(&mut self, c: &Checkpoint<P::History, W::History>) -> Result<()> {
+        c.validate()?;
+        let n = c.particles.len();
+        if c.integrator != self.integrator.name() {
+            return Err(Error::Inconsistent(format!(
+                "checkpoint integrator `{}` differs from this scene's `{}`",
+                c.integrator,
+                self.integrator.name()
+            )));
+        }
+        if c.domain != self.domain {
+            return Err(Error::Inconsistent(format!(
+                "checkpoint domain {:?} differs from {:?}",
+                c.domain, self.domain
+            )));
+        }
+        c.check_interface(self.interface.as_ref())?;
+        if c.wall_histories.len() != n || (!c.forces.is_empty() && (c.forces.len() != n || c.torques.len() != n)) {
+            return Err(Error::Inconsistent("checkpoint arrays do not match its particle count".into()));
+        }
+        self.particles = c.particles.clone();
+        self.step = c.step;
+        self.time = c.time;
+        self.dt = c.dt;
+        self.seed = c.seed;
+        self.diameter = c.diameter;
+        self.wall_history = c.wall_histories.clone();
+        self.pair_list = PairList::new(self.pair_list.skin())?;
+        self.pair_list.set_histories(&c.pair_histories);
+        if c.forces.is_empty() {
+            self.force = vec![Vec3::ZERO; n];
+            self.torque = vec![Vec3::ZERO; n];
+            self.with_pool(|s| s.compute_forces(0.0))?;
+        } else {
+            self.force = c.forces.clone();
+            self.torque = c.torques.clone();
+            // Statistics and the Verlet list of the restored state (histories kept).
+            let list_ok = if self.pair.active() && n > 1 {
+                self.pair_list.update(&self.particles, &self.domain, self.pair.cutoff()).map(|_| ())
+            } else {
+                Ok(())
+            };
+            list_ok?;
+        }
+        Ok(())
+    }
+
     /// The current state as observers see it.
     pub fn frame(&self) -> Frame<'_> {
         Frame {
@@ -518,16 +593,16 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
         let parallel = self.parallel();
         let env = Environment { time: self.time, interface: self.interface.state(self.time) };
         let mut stats = StepStats::default();
-        // Verlet list first: on some rebuilds the storage is sorted by cell
-        // (cache locality; it also keeps the parallel pair loop's cross-chunk
-        // traffic small). Deterministic, so results stay thread-count independent.
+        // Every SORT_EVERY_STEPS steps the storage is sorted by cell (cache
+        // locality; it also keeps the parallel pair loop's cross-chunk traffic
+        // small). The schedule depends on the step count only, so results
+        // stay independent of thread count and of restarts.
         let use_pairs = self.pair.active() && n > 1;
         if use_pairs {
-            let rebuilt = self.pair_list.update(&self.particles, &self.domain, self.pair.cutoff())?;
-            if rebuilt && self.pair_list.rebuilds() % SORT_EVERY_REBUILDS == 1 {
+            if self.step.is_multiple_of(SORT_EVERY_STEPS) {
                 self.sort_storage()?;
-                self.pair_list.update(&self.particles, &self.domain, self.pair.cutoff())?;
             }
+            self.pair_list.update(&self.particles, &self.domain, self.pair.cutoff())?;
         }
         // One-body and wall laws, fused in one pass; it also zeroes the accumulators.
         {

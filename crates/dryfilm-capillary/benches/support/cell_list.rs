@@ -194,3 +194,35 @@ pub fn thinned(p: &Particles, keep: f64, seed: u64) -> Particles {
     }
     out
 }
+
+/// `n` non-overlapping spheres of radius `r` resting on the substrate
+/// (z = r) at random horizontal positions in an `l` × `l` periodic box
+/// (random sequential addition, deterministic; centre distances ≥ 2r).
+/// Panics if they cannot be placed in 10⁶ tries (benchmark input only).
+pub fn random_monolayer(n: usize, l: f64, r: f64, seed: u64) -> (Particles, Domain) {
+    let mut s = seed;
+    let mut next = move || {
+        s = s.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = s;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let d = Domain::film(l, l).unwrap();
+    let mut pos: Vec<Vec3> = Vec::with_capacity(n);
+    let mut tries = 0;
+    while pos.len() < n {
+        tries += 1;
+        assert!(tries < 1_000_000, "could not place {n} spheres");
+        let x = Vec3::new(next() * l, next() * l, r);
+        if pos.iter().all(|q| d.min_image(*q - x).truncate().length() >= 2.0 * r) {
+            pos.push(x);
+        }
+    }
+    let mut p = Particles::with_capacity(n);
+    let m = dryfilm_core::Material::silica();
+    for x in pos {
+        p.push_sphere(x, r, &m, 0).unwrap();
+    }
+    (p, d)
+}

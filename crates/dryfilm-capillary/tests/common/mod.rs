@@ -24,7 +24,9 @@ pub fn spheres(pos: &[Vec3], r: f64) -> Particles {
     p
 }
 
-/// Lateral forces with a given query.
+/// Lateral forces with a given query, from a fresh visibility search (the
+/// visibility list of an earlier call is dropped first, so that tests of
+/// the search are not served by it).
 pub fn forces_with<Q: NeighbourQuery>(
     law: &mut LateralCapillary,
     p: &Particles,
@@ -36,7 +38,9 @@ pub fn forces_with<Q: NeighbourQuery>(
     let sys = SystemView { particles: p, domain: d, env: &e };
     let mut f = vec![Vec3::ZERO; p.len()];
     let mut t = vec![Vec3::ZERO; p.len()];
+    law.invalidate();
     law.accumulate(&sys, q, &mut f, &mut t).unwrap();
+    assert!(law.stats().rebuilt || law.stats().protruding < 2);
     assert!(t.iter().all(|t| *t == Vec3::ZERO));
     f
 }

@@ -82,9 +82,9 @@ pub enum Dash {
     Solid,
     /// Dashes of `on` px separated by `off` px.
     Dashed {
-        /// Dash length [px].
+        /// Dash length \[px\].
         on: f32,
-        /// Gap length [px].
+        /// Gap length \[px\].
         off: f32,
     },
 }
@@ -94,11 +94,11 @@ pub enum Dash {
 pub enum Item {
     /// A polyline (closed when `closed`).
     Line {
-        /// Vertices [px].
+        /// Vertices \[px\].
         points: Vec<(f32, f32)>,
         /// Colour.
         color: Rgba,
-        /// Width [px].
+        /// Width \[px\].
         width: f32,
         /// Pattern.
         dash: Dash,
@@ -107,41 +107,41 @@ pub enum Item {
     },
     /// A disc and/or circle.
     Circle {
-        /// Centre x [px].
+        /// Centre x \[px\].
         cx: f32,
-        /// Centre y [px].
+        /// Centre y \[px\].
         cy: f32,
-        /// Radius [px].
+        /// Radius \[px\].
         r: f32,
         /// Fill colour.
         fill: Option<Rgba>,
-        /// Outline colour and width [px].
+        /// Outline colour and width \[px\].
         stroke: Option<(Rgba, f32)>,
     },
     /// An axis-aligned rectangle.
     Rect {
-        /// Left [px].
+        /// Left \[px\].
         x: f32,
-        /// Top [px].
+        /// Top \[px\].
         y: f32,
-        /// Width [px].
+        /// Width \[px\].
         w: f32,
-        /// Height [px].
+        /// Height \[px\].
         h: f32,
         /// Fill colour.
         fill: Option<Rgba>,
-        /// Outline colour and width [px].
+        /// Outline colour and width \[px\].
         stroke: Option<(Rgba, f32)>,
     },
     /// A line of text.
     Text {
-        /// Anchor x [px].
+        /// Anchor x \[px\].
         x: f32,
-        /// Anchor y [px].
+        /// Anchor y \[px\].
         y: f32,
         /// The text.
         text: String,
-        /// Font size (em) [px].
+        /// Font size (em) \[px\].
         size: f32,
         /// Colour.
         color: Rgba,
@@ -154,13 +154,13 @@ pub enum Item {
     },
     /// Items clipped to a rectangle.
     Clip {
-        /// Left [px].
+        /// Left \[px\].
         x: f32,
-        /// Top [px].
+        /// Top \[px\].
         y: f32,
-        /// Width [px].
+        /// Width \[px\].
         w: f32,
-        /// Height [px].
+        /// Height \[px\].
         h: f32,
         /// The clipped items.
         items: Vec<Item>,
@@ -183,11 +183,11 @@ pub struct Raster {
 }
 
 impl Raster {
-    /// Width [px].
+    /// Width \[px\].
     pub fn width(&self) -> u32 {
         self.pixmap.width()
     }
-    /// Height [px].
+    /// Height \[px\].
     pub fn height(&self) -> u32 {
         self.pixmap.height()
     }
@@ -206,7 +206,7 @@ impl Raster {
     }
 }
 
-/// Baseline offset from the anchor for `valign` at font size `size` [px].
+/// Baseline offset from the anchor for `valign` at font size `size` \[px\].
 fn baseline_offset(valign: VAlign, size: f32) -> f32 {
     match valign {
         VAlign::Baseline => 0.0,
@@ -229,11 +229,11 @@ impl Figure {
     pub fn new(width: u32, height: u32) -> Self {
         Self { width: width.max(1), height: height.max(1), background: Rgba::WHITE, items: Vec::new() }
     }
-    /// Width [px].
+    /// Width \[px\].
     pub fn width(&self) -> u32 {
         self.width
     }
-    /// Height [px].
+    /// Height \[px\].
     pub fn height(&self) -> u32 {
         self.height
     }
@@ -524,7 +524,7 @@ fn svg_item(s: &mut String, item: &Item, clip_id: &mut usize) {
             };
             let _ = writeln!(
                 s,
-                "<text x=\"{tx:.2}\" y=\"{ty:.2}\" font-family=\"{SVG_FONT_FAMILY}\" font-size=\"{size:.1}\" \
+                "<text x=\"{tx:.2}\" y=\"{ty:.2}\" font-family=\"{SVG_FONT_FAMILY}\" font-size=\"{size:.1}\" xml:space=\"preserve\" \
                  text-anchor=\"{anchor}\" fill=\"{}\"{}{rot}>{}</text>",
                 color.hex(),
                 opacity("fill", *color),

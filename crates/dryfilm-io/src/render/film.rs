@@ -24,13 +24,13 @@ pub enum ColorBy {
 /// Appearance of snapshot pictures.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SnapshotStyle {
-    /// Width of one panel [px] (default 480; the views are a little narrower).
+    /// Width of one panel \[px\] (default 480; the views are a little narrower).
     pub width: u32,
     /// Colouring (default by layer).
     pub color_by: ColorBy,
     /// Layer rule used for the colours.
     pub layers: LayerOptions,
-    /// Height shown by the side view [m]; `None`: the larger of h (when
+    /// Height shown by the side view \[m\]; `None`: the larger of h (when
     /// finite) and the top of the highest sphere, plus 5 %.
     pub z_max: Option<f64>,
     /// Draw the legend (colours, counts, scale bar). Default true.
@@ -56,29 +56,29 @@ impl Default for SnapshotStyle {
 /// with the vertical coordinate pointing up.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ViewGeometry {
-    /// Left edge of the view [px].
+    /// Left edge of the view \[px\].
     pub x0: f64,
-    /// Top edge of the view [px].
+    /// Top edge of the view \[px\].
     pub y0: f64,
     /// Pixels per metre.
     pub scale: f64,
-    /// Horizontal extent [m] (box lx).
+    /// Horizontal extent \[m\] (box lx).
     pub width_m: f64,
-    /// Vertical extent [m] (box ly in a top view, z_max in a side view).
+    /// Vertical extent \[m\] (box ly in a top view, z_max in a side view).
     pub height_m: f64,
 }
 
 impl ViewGeometry {
-    /// Pixel position of the point at horizontal coordinate `a` [m] and
-    /// vertical coordinate `b` [m] (y in a top view, z in a side view).
+    /// Pixel position of the point at horizontal coordinate `a` \[m\] and
+    /// vertical coordinate `b` \[m\] (y in a top view, z in a side view).
     pub fn to_pixel(&self, a: f64, b: f64) -> (f64, f64) {
         (self.x0 + a * self.scale, self.y0 + (self.height_m - b) * self.scale)
     }
-    /// Width of the view [px].
+    /// Width of the view \[px\].
     pub fn width_px(&self) -> f64 {
         self.width_m * self.scale
     }
-    /// Height of the view [px].
+    /// Height of the view \[px\].
     pub fn height_px(&self) -> f64 {
         self.height_m * self.scale
     }
@@ -102,7 +102,7 @@ fn placements(p: &Particles, domain: &Domain, opts: &LayerOptions) -> Result<Vec
     Ok(assign_layers(p.pos(), p.radius(), domain, opts)?.placement)
 }
 
-/// The side view's height [m].
+/// The side view's height \[m\].
 fn auto_z_max(s: &Snapshot<'_>) -> f64 {
     let p = s.particles;
     let top = p.pos().iter().zip(p.radius()).map(|(x, r)| x.z + r).fold(0.0, f64::max);
@@ -160,7 +160,7 @@ fn images(c: f64, r: f64, l: f64) -> Vec<f64> {
 }
 
 /// Draws the top view of `s` into `fig` with its top-left corner at
-/// (`x0`, `y0`) and width `w` [px]; returns its geometry.
+/// (`x0`, `y0`) and width `w` \[px\]; returns its geometry.
 fn draw_top(fig: &mut Figure, x0: f64, y0: f64, w: f64, s: &Snapshot<'_>, col: &[Rgba]) -> ViewGeometry {
     let (lx, ly) = (s.domain.lx(), s.domain.ly());
     let g = ViewGeometry { x0, y0, scale: w / lx, width_m: lx, height_m: ly };
@@ -187,7 +187,7 @@ fn draw_top(fig: &mut Figure, x0: f64, y0: f64, w: f64, s: &Snapshot<'_>, col: &
 }
 
 /// Draws the side view (x–z, looking along +y) of `s` showing heights up to
-/// `z_max` [m]; returns its geometry.
+/// `z_max` \[m\]; returns its geometry.
 fn draw_side(fig: &mut Figure, x0: f64, y0: f64, w: f64, s: &Snapshot<'_>, col: &[Rgba], z_max: f64) -> ViewGeometry {
     let (lx, ly) = (s.domain.lx(), s.domain.ly());
     let g = ViewGeometry { x0, y0, scale: w / lx, width_m: lx, height_m: z_max };
@@ -287,7 +287,7 @@ fn auto_title(s: &Snapshot<'_>) -> String {
     }
 }
 
-/// A length near `target` [m] of the form 1, 2 or 5 × 10^k.
+/// A length near `target` \[m\] of the form 1, 2 or 5 × 10^k.
 fn nice_length(target: f64) -> f64 {
     let e = target.log10().floor();
     let b = 10f64.powf(e);
@@ -312,7 +312,7 @@ fn fmt_length(l: f64) -> String {
     }
 }
 
-/// Draws the snapshot panel of `s` at (ox, oy) with total width `style.width`; returns its height [px].
+/// Draws the snapshot panel of `s` at (ox, oy) with total width `style.width`; returns its height \[px\].
 fn draw_panel(fig: &mut Figure, ox: f64, oy: f64, s: &Snapshot<'_>, style: &SnapshotStyle, z_max: f64) -> Result<f64> {
     let pl = placements(s.particles, s.domain, &style.layers)?;
     let col = colors(s, &pl, style, z_max);
@@ -490,11 +490,11 @@ pub struct CapturedSnapshot {
     pub target: Option<f64>,
     /// Step.
     pub step: u64,
-    /// Time [s].
+    /// Time \[s\].
     pub time: f64,
-    /// Film thickness [m].
+    /// Film thickness \[m\].
     pub height: f64,
-    /// Reference diameter [m].
+    /// Reference diameter \[m\].
     pub diameter: f64,
     /// The particles.
     pub particles: Particles,

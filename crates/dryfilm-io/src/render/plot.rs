@@ -22,7 +22,7 @@ pub struct Series {
     pub dash: Dash,
     /// Draw a marker at each point.
     pub markers: bool,
-    /// Line width [px].
+    /// Line width \[px\].
     pub width: f32,
 }
 
@@ -69,9 +69,9 @@ pub struct LinePlot {
     pub y_range: Option<(f64, f64)>,
     /// x grows to the left (e.g. h/d, so that drying runs left to right).
     pub x_reversed: bool,
-    /// Width [px] (default 720).
+    /// Width \[px\] (default 720).
     pub width: u32,
-    /// Height [px] (default 480).
+    /// Height \[px\] (default 480).
     pub height: u32,
 }
 
@@ -401,11 +401,12 @@ const HD_LABEL: &str = "film thickness h/d [-]  (drying →)";
 /// match the snapshot pictures.
 pub fn order_vs_thickness(ts: &TimeSeries) -> Result<Figure> {
     let hd = column(ts, "h_over_d")?;
-    let mut iof = LinePlot::new("Isotropic ordering factor", HD_LABEL, "IOF [-]").y_range(0.0, 1.0).reversed_x();
+    // a little room beyond 0 and 1 so that lines at IOF = 0 or 1 are not hidden by the frame
+    let mut iof = LinePlot::new("Isotropic ordering factor", HD_LABEL, "IOF [-]").y_range(-0.02, 1.04).reversed_x();
     for (k, v) in layers_with(ts, "iof") {
         iof = iof.with_series(Series::from_xy(format!("layer {k}"), &hd, &v).color(PALETTE[(k - 1) % 10]));
     }
-    let mut psi = LinePlot::new("Hexatic order", HD_LABEL, "⟨|ψ₆|⟩ [-]").y_range(0.0, 1.0).reversed_x();
+    let mut psi = LinePlot::new("Hexatic order", HD_LABEL, "⟨|ψ₆|⟩ [-]").y_range(-0.02, 1.04).reversed_x();
     for (k, v) in layers_with(ts, "psi6_mean") {
         psi = psi.with_series(Series::from_xy(format!("layer {k}"), &hd, &v).color(PALETTE[(k - 1) % 10]));
     }

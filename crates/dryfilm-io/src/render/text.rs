@@ -43,7 +43,7 @@ pub fn has_glyph(c: char) -> bool {
     font().is_some_and(|f| f.glyph_id(c).0 != 0)
 }
 
-/// Advance width of `text` at font size `size` [px], with kerning.
+/// Advance width of `text` at font size `size` \[px\], with kerning.
 pub fn text_width(text: &str, size: f32) -> f32 {
     let Some(f) = font() else {
         return 0.6 * size * text.chars().count() as f32;
@@ -63,7 +63,7 @@ pub fn text_width(text: &str, size: f32) -> f32 {
 }
 
 /// The outline of `text` with its baseline starting at (0, 0), y down, at
-/// font size `size` [px], transformed by `t`; `None` for blank text.
+/// font size `size` \[px\], transformed by `t`; `None` for blank text.
 pub(crate) fn text_path(text: &str, size: f32, t: Transform) -> Option<Path> {
     let f = font()?;
     let s = size / units_per_em(f);

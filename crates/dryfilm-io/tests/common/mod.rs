@@ -4,9 +4,9 @@
 use dryfilm_core::{Domain, Material, Particles, Vec3};
 use std::path::PathBuf;
 
-/// A fresh, empty temporary folder for one test (removed at the start of the next run).
+/// A fresh, empty temporary folder for one test (emptied again by the next run of that test).
 pub fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("dryfilm-io-test-{}-{name}", std::process::id()));
+    let d = std::env::temp_dir().join("dryfilm-io-tests").join(name);
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d

@@ -1,0 +1,227 @@
+//! The cached visibility list of [`LateralCapillary`](super::LateralCapillary):
+//! the screened pairs (i, j, β) of the last fresh search, their separations
+//! at that time and the reference positions, reused like a Verlet list
+//! while every protruding sphere stays within δ_β of its reference.
+
+use super::LateralLaw;
+use crate::bessel::k0_k1;
+use dryfilm_core::{SystemView, Vec3};
+
+/// One directed visibility found by a fresh search: sphere `i` sees `j`
+/// with the one-sided ratio `beta`; separation x_j − x_i = (dx, dy) [m].
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Directed {
+    pub i: u32,
+    pub j: u32,
+    pub beta: f64,
+    pub dx: f64,
+    pub dy: f64,
+}
+
+/// One cached pair a–b: F_a += 2πγ Q_a Q_b g(L̂)/L̂ β_a d, F_b −= … β_b d,
+/// with d = (dx, dy) + u_b − u_a the separation at the last build plus the
+/// horizontal displacements since then.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Link {
+    pub a: u32,
+    pub b: u32,
+    pub beta_a: f64,
+    pub beta_b: f64,
+    pub dx: f64,
+    pub dy: f64,
+    /// Contact distance r_a + r_b [m].
+    pub lc: f64,
+}
+
+/// The visibility list and what it was built from.
+#[derive(Debug, Clone, Default)]
+pub(super) struct VisCache {
+    /// A list is held and may be reused (subject to the checks).
+    pub valid: bool,
+    /// Evaluations served by the current list, the building one included.
+    pub age: u64,
+    lx: f64,
+    ly: f64,
+    ids: Vec<u32>,
+    radius: Vec<f64>,
+    protr: Vec<bool>,
+    /// Horizontal positions at the build [m].
+    reference: Vec<[f64; 2]>,
+    /// Horizontal displacement since the build, minimum image [m]
+    /// (filled for protruding spheres by [`reusable`](Self::reusable)).
+    disp: Vec<[f64; 2]>,
+    /// Squared rebuild threshold (δ_β r_min)² [m²].
+    threshold2: f64,
+    /// Directed visibilities of the fresh search being recorded (scratch).
+    pub directed: Vec<Directed>,
+    pub links: Vec<Link>,
+}
+
+impl VisCache {
+    /// Drops the list (the next evaluation searches afresh).
+    pub fn clear(&mut self) {
+        self.valid = false;
+        self.links.clear();
+    }
+
+    /// Whether the list may serve the system `sys` whose protrusion flags
+    /// are `protr`: same spheres in the same storage order (ids), radii,
+    /// box and protrusion set, the list younger than `max_age`
+    /// evaluations, and no protruding sphere displaced horizontally by more
+    /// than the threshold (a non-finite displacement also fails). On
+    /// success the displacements are stored and the age advanced; on
+    /// failure the list is dropped.
+    pub fn reusable(&mut self, sys: &SystemView<'_>, protr: &[bool], max_age: u64) -> bool {
+        let ok = self.check(sys, protr, max_age);
+        if ok {
+            self.age += 1;
+        } else {
+            self.clear();
+        }
+        ok
+    }
+
+    fn check(&mut self, sys: &SystemView<'_>, protr: &[bool], max_age: u64) -> bool {
+        let p = sys.particles;
+        if !self.valid
+            || self.age >= max_age
+            || sys.domain.lx() != self.lx
+            || sys.domain.ly() != self.ly
+            || p.ids() != self.ids.as_slice()
+            || p.radius() != self.radius.as_slice()
+            || protr != self.protr.as_slice()
+        {
+            return false;
+        }
+        let thr2 = self.threshold2;
+        let (half_x, half_y) = (0.5 * self.lx, 0.5 * self.ly);
+        for (k, x) in p.pos().iter().enumerate() {
+            if protr[k] {
+                let r = self.reference[k];
+                let (mut ux, mut uy) = (x.x - r[0], x.y - r[1]);
+                // minimum image (only needed beyond half a period)
+                if !(ux.abs() <= half_x && uy.abs() <= half_y) {
+                    let u = sys.domain.min_image(Vec3::new(ux, uy, 0.0));
+                    (ux, uy) = (u.x, u.y);
+                }
+                // written so that NaN fails
+                if !(ux * ux + uy * uy <= thr2) {
+                    return false;
+                }
+                self.disp[k] = [ux, uy];
+            }
+        }
+        true
+    }
+
+    /// Turns the recorded directed visibilities into the pair list and
+    /// stores the reference state. `delta` is δ_β/r [-] (> 0); the
+    /// threshold is δ_β times the smallest protruding radius.
+    pub fn build(&mut self, sys: &SystemView<'_>, protr: &[bool], symmetric: bool, delta: f64) {
+        let p = sys.particles;
+        let n = p.len();
+        if n > u32::MAX as usize {
+            self.clear();
+            self.directed.clear();
+            return;
+        }
+        let radius = p.radius();
+        self.lx = sys.domain.lx();
+        self.ly = sys.domain.ly();
+        self.ids.clear();
+        self.ids.extend_from_slice(p.ids());
+        self.radius.clear();
+        self.radius.extend_from_slice(radius);
+        self.protr.clear();
+        self.protr.extend_from_slice(protr);
+        self.reference.clear();
+        self.reference.extend(p.pos().iter().map(|x| [x.x, x.y]));
+        self.disp.clear();
+        self.disp.resize(n, [0.0; 2]);
+        let r_min = radius.iter().zip(protr).filter(|(_, &on)| on).map(|(&r, _)| r).fold(f64::INFINITY, f64::min);
+        let t = delta * r_min;
+        self.threshold2 = t * t;
+        // group the two directions of a pair: key (a, b, seen from b), a < b
+        let key = |e: &Directed| (e.i.min(e.j), e.i.max(e.j), e.i > e.j);
+        self.directed.sort_unstable_by_key(key);
+        self.links.clear();
+        let d = &self.directed;
+        let mut k = 0;
+        while k < d.len() {
+            let e = d[k];
+            let (a, b, from_b) = key(&e);
+            let (mut b_ab, mut b_ba) = (0.0, 0.0);
+            let (dx, dy) = if from_b { (-e.dx, -e.dy) } else { (e.dx, e.dy) };
+            if from_b {
+                b_ba = e.beta;
+            } else {
+                b_ab = e.beta;
+            }
+            k += 1;
+            if k < d.len() {
+                let (a2, b2, from_b2) = key(&d[k]);
+                if (a2, b2) == (a, b) && from_b2 {
+                    b_ba = d[k].beta;
+                    k += 1;
+                }
+            }
+            let (beta_a, beta_b) = if symmetric {
+                let m = 0.5 * (b_ab + b_ba);
+                (m, m)
+            } else {
+                (b_ab, b_ba)
+            };
+            let lc = radius[a as usize] + radius[b as usize];
+            self.links.push(Link { a, b, beta_a, beta_b, dx, dy, lc });
+        }
+        self.directed.clear();
+        self.valid = true;
+        self.age = 1;
+    }
+
+    /// Adds the forces of the cached pairs at the current charges `charge`
+    /// [m] and displacements; `two_pi_gamma` = 2πγ [N/m].
+    pub fn evaluate(&self, charge: &[f64], law: LateralLaw, two_pi_gamma: f64, force: &mut [Vec3]) {
+        match law {
+            // g(L̂)/L̂ = 1/L̂², L̂ = max(L, lc)
+            LateralLaw::InverseDistance => self.evaluate_with(charge, two_pi_gamma, force, |l2, lc| 1.0 / l2.max(lc * lc)),
+            LateralLaw::BesselK1 { q } => self.evaluate_with(charge, two_pi_gamma, force, move |l2, lc| {
+                let lh = l2.sqrt().max(lc);
+                q * k0_k1(q * lh).1 / lh
+            }),
+        }
+    }
+
+    #[inline(always)]
+    fn evaluate_with<K: Fn(f64, f64) -> f64>(&self, charge: &[f64], c: f64, force: &mut [Vec3], kern: K) {
+        let disp = &self.disp;
+        let links = &self.links[..];
+        // links are sorted by a: sphere a's share is summed in registers
+        let mut k = 0;
+        while k < links.len() {
+            let a = links[k].a;
+            let ai = a as usize;
+            let ua = disp[ai];
+            let ca = c * charge[ai];
+            let (mut sx, mut sy) = (0.0, 0.0);
+            while k < links.len() && links[k].a == a {
+                let l = &links[k];
+                let bi = l.b as usize;
+                let ub = disp[bi];
+                let dx = l.dx + (ub[0] - ua[0]);
+                let dy = l.dy + (ub[1] - ua[1]);
+                let fac = ca * charge[bi] * kern(dx * dx + dy * dy, l.lc);
+                let (fx, fy) = (fac * dx, fac * dy);
+                sx += l.beta_a * fx;
+                sy += l.beta_a * fy;
+                let fb = &mut force[bi];
+                fb.x -= l.beta_b * fx;
+                fb.y -= l.beta_b * fy;
+                k += 1;
+            }
+            let fa = &mut force[ai];
+            fa.x += sx;
+            fa.y += sy;
+        }
+    }
+}

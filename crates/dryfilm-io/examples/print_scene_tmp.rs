@@ -1,1 +1,0 @@
-fn main() { print!("{}", dryfilm_io::SceneFile::paper_bilayer().to_toml_string().unwrap()); }

@@ -1,0 +1,354 @@
+//! Scene files: TOML round trips, presets, one test case per validation rule.
+
+mod common;
+
+use common::temp_dir;
+use dryfilm_io::scene::{ConstantRate, ExplicitSphere, SchemeName, Tabulated};
+use dryfilm_io::SceneFile;
+
+#[test]
+fn presets_have_the_papers_values() {
+    let m = SceneFile::paper_monolayer();
+    let b = SceneFile::paper_bilayer();
+    m.validate().unwrap();
+    b.validate().unwrap();
+    assert_eq!(m.particles.random.as_ref().unwrap().count, 841);
+    assert_eq!(b.particles.random.as_ref().unwrap().count, 1683);
+    let r = m.particles.random.as_ref().unwrap();
+    assert_eq!((r.radius_nm, r.film_thickness_nm), (25.0, 150.0));
+    assert_eq!((m.domain.lx_nm, m.domain.ly_nm), (1350.0, 1350.0));
+    assert_eq!(m.interface.constant_rate, Some(ConstantRate { h0_nm: 150.0, rate_mm_per_s: 10.0 }));
+    assert_eq!(m.run.end_time_us, Some(15.0));
+    assert_eq!(m.integrator.scheme, SchemeName::ExplicitEuler);
+    assert_eq!(m.integrator.dt_ns, 0.01);
+    let f = &m.forces;
+    assert_eq!((f.dlvo.zeta_mv, f.dlvo.electrolyte_mol_per_l, f.dlvo.relative_permittivity), (-50.0, 1e-3, 80.2));
+    assert_eq!((f.dlvo.hamaker_j, f.dlvo.h_min_nm), (0.8e-20, 0.4));
+    assert_eq!((f.capillary.contact_angle_deg, f.capillary.surface_tension_mn_per_m), (60.0, 72.75));
+    assert_eq!((f.contact.friction_sphere, f.contact.friction_substrate, f.contact.restitution), (0.2, 0.02, 0.5));
+    assert!(!f.drag.rotational && f.brownian.enabled);
+    assert_eq!((m.solvent.temperature_c, m.solvent.viscosity_pa_s), (20.0, 1e-3));
+    assert_eq!((m.materials.sphere.density_kg_per_m3, m.materials.sphere.youngs_modulus_gpa), (2200.0, 73.0));
+    // SI conversions
+    assert!((m.dt() - 1e-11).abs() < 1e-26);
+    assert!((m.end_time().unwrap() - 15e-6).abs() < 1e-20);
+    assert!((m.diameter() - 50e-9).abs() < 1e-12 * 50e-9);
+    let law = m.interface_law().unwrap();
+    assert!((law.height(0.0) - 150e-9).abs() < 1e-21 && law.height(15e-6).abs() < 1e-21);
+    assert!((m.domain().unwrap().lx() - 1.35e-6).abs() < 1e-20);
+    assert!((m.solvent().unwrap().temperature - 293.15).abs() < 1e-12);
+    assert!((m.materials.sphere.to_material().unwrap().youngs_modulus - 73e9).abs() < 1e-3);
+    assert!(
+        (f.dlvo.zeta() + 0.05).abs() < 1e-15
+            && (f.capillary.contact_angle() - std::f64::consts::FRAC_PI_3).abs() < 1e-15
+    );
+    // coverage ratio C = N 2√3 r² / (Lx Ly): 1.0 and 2.0 as in the paper
+    let cov = |n: f64| n * 2.0 * 3f64.sqrt() * 25.0f64.powi(2) / 1350.0f64.powi(2);
+    assert!((cov(841.0) - 1.0).abs() < 0.01 && (cov(1683.0) - 2.0).abs() < 0.01);
+}
+
+#[test]
+fn toml_round_trips_exactly() {
+    let dir = temp_dir("scene-rt");
+    let mut tab = SceneFile::paper_bilayer();
+    tab.interface = dryfilm_io::scene::InterfaceSection {
+        constant_rate: None,
+        tabulated: Some(Tabulated { points_us_nm: vec![[0.0, 150.0], [5.0, 100.0], [15.0, 0.1 + 0.2]] }),
+    };
+    tab.particles.random.as_mut().unwrap().film_thickness_nm = 100.0;
+    tab.run.stop_at_h_over_d = Some(0.05);
+    tab.description = "multi-line\ndescription with hamaker_J = 0.00000000001 inside".into();
+    let mut explicit = SceneFile::paper_monolayer();
+    explicit.particles.random = None;
+    explicit.particles.sphere = vec![
+        ExplicitSphere { x_nm: 100.0, y_nm: 200.0, z_nm: 25.0, radius_nm: 25.0, species: 0 },
+        ExplicitSphere { x_nm: 1.0 / 3.0, y_nm: 1e-7, z_nm: 75.5, radius_nm: 20.0, species: 1 },
+    ];
+    for scene in [SceneFile::paper_monolayer(), SceneFile::paper_bilayer(), tab, explicit] {
+        let text = scene.to_toml_string().unwrap();
+        let back = SceneFile::from_toml_str(&text).unwrap();
+        assert_eq!(back, scene, "{text}");
+        let path = dir.join(format!("{}.toml", scene.name));
+        scene.save(&path).unwrap();
+        let loaded = SceneFile::load(&path).unwrap();
+        assert_eq!(loaded, scene);
+        loaded.save(&path).unwrap();
+        assert_eq!(SceneFile::load(&path).unwrap(), scene, "load → save → load");
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), text, "save is deterministic");
+    }
+    let text = SceneFile::paper_monolayer().to_toml_string().unwrap();
+    assert!(text.contains("hamaker_J = 8e-21\n"), "small values in scientific notation:\n{text}");
+    assert!(text.contains("zeta_mV = -50.0") && text.contains("dt_ns = 0.01") && text.contains("radius_nm = 25.0"));
+}
+
+#[test]
+fn minimal_file_takes_the_defaults() {
+    let text = r#"
+        [box]
+        lx_nm = 500
+        ly_nm = 500.0
+        [particles.random]
+        count = 20
+        radius_nm = 25.0
+        film_thickness_nm = 150.0
+        [interface.constant_rate]
+        h0_nm = 150.0
+        rate_mm_per_s = 10.0
+        [run]
+        stop_at_h_over_d = 0.0
+        [forces.dlvo]
+        enabled = false
+    "#;
+    let s = SceneFile::from_toml_str(text).unwrap();
+    assert_eq!(s.format_version, 1);
+    assert!(!s.forces.dlvo.enabled && s.forces.dlvo.zeta_mv == -50.0, "other keys of a section keep their defaults");
+    assert!(s.forces.contact.enabled && s.forces.capillary.lateral);
+    assert_eq!(s.integrator.scheme, SchemeName::Baoab);
+    assert_eq!(s.particles.random.as_ref().unwrap().sweeps, 500);
+    assert_eq!(s.output.directory, "output");
+    assert_eq!(s.domain.lx_nm, 500.0, "an integer is accepted for a float key");
+}
+
+#[test]
+fn syntax_and_schema_errors_name_the_problem() {
+    let base = SceneFile::paper_monolayer().to_toml_string().unwrap();
+    let cases = [
+        (base.replace("restitution = 0.5\n", "restitution = 0.5\nrestitutoin = 0.4\n"), "unknown field `restitutoin`"),
+        (base.replace("scheme = \"explicit-euler\"", "scheme = \"runge-kutta\""), "runge-kutta"),
+        (base.replace("closure = \"flat\"", "closure = \"round\""), "round"),
+        (base.replace("count = 841", "count = -3"), "count"),
+        (base.replace("lx_nm = 1350.0", "lx_nm = \"wide\""), "lx_nm"),
+        (base.replace("[box]\nlx_nm = 1350.0\nly_nm = 1350.0\n", ""), "missing field `box`"),
+        (base.replace("[run]\n", "[run]\nend_time_us = 1.0\n"), "duplicate"),
+        (base.clone() + "\n[extra]\nx = 1\n", "unknown field `extra`"),
+        ("[box\n".to_string(), "scene"),
+    ];
+    for (text, what) in cases {
+        let e = SceneFile::from_toml_str(&text).unwrap_err().to_string();
+        assert!(e.contains(what), "expected {what:?} in: {e}");
+    }
+    let dir = temp_dir("scene-err");
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, "nonsense").unwrap();
+    let e = SceneFile::load(&path).unwrap_err().to_string();
+    assert!(e.contains("bad.toml"), "{e}");
+    let e = SceneFile::load(dir.join("missing.toml")).unwrap_err();
+    assert!(matches!(e, dryfilm_core::Error::Io { .. }));
+}
+
+type Edit = fn(&mut SceneFile);
+
+/// One case per validation rule: the edit, and the text the error must contain
+/// (the field and the valid range).
+fn invalid_cases() -> Vec<(&'static str, Edit, &'static str)> {
+    vec![
+        ("format_version", |s| s.format_version = 2, "`format_version` = 2: must be 1"),
+        ("box.lx_nm", |s| s.domain.lx_nm = 0.0, "`box.lx_nm` = 0: must be > 0 and finite"),
+        ("box.ly_nm", |s| s.domain.ly_nm = f64::NAN, "`box.ly_nm` = NaN: must be > 0"),
+        ("particles both", |s| s.particles.sphere.push(sphere()), "not both"),
+        ("particles none", |s| s.particles.random = None, "at least one [[particles.sphere]]"),
+        ("random.count", |s| rnd(s).count = 0, "`particles.random.count` = 0: must be >= 1"),
+        ("random.radius_nm", |s| rnd(s).radius_nm = -25.0, "`particles.random.radius_nm` = -25: must be > 0"),
+        (
+            "random.film_thickness_nm",
+            |s| rnd(s).film_thickness_nm = 40.0,
+            "`particles.random.film_thickness_nm` = 40: must be >= 2 * radius_nm",
+        ),
+        ("random.clearance_nm", |s| rnd(s).clearance_nm = -1.0, "`particles.random.clearance_nm` = -1: must be >= 0"),
+        ("film above interface", |s| rnd(s).film_thickness_nm = 200.0, "exceeds the initial interface height"),
+        ("sphere.x_nm", |s| spheres(s)[0].x_nm = f64::INFINITY, "`particles.sphere.x_nm[0]` = inf: must be finite"),
+        ("sphere.y_nm", |s| spheres(s)[1].y_nm = f64::NAN, "`particles.sphere.y_nm[1]` = NaN: must be finite"),
+        ("sphere.z_nm", |s| spheres(s)[1].z_nm = -5.0, "`particles.sphere.z_nm[1]` = -5: must be >= 0"),
+        ("sphere.radius_nm", |s| spheres(s)[0].radius_nm = 0.0, "`particles.sphere.radius_nm[0]` = 0: must be > 0"),
+        (
+            "sphere density",
+            |s| s.materials.sphere.density_kg_per_m3 = -1.0,
+            "`materials.sphere.density_kg_per_m3` = -1",
+        ),
+        ("sphere E", |s| s.materials.sphere.youngs_modulus_gpa = 0.0, "`materials.sphere.youngs_modulus_GPa` = 0"),
+        (
+            "sphere nu",
+            |s| s.materials.sphere.poisson_ratio = 0.5,
+            "`materials.sphere.poisson_ratio` = 0.5: must be in (-1, 0.5)",
+        ),
+        (
+            "substrate density",
+            |s| s.materials.substrate.density_kg_per_m3 = 0.0,
+            "`materials.substrate.density_kg_per_m3` = 0",
+        ),
+        (
+            "substrate E",
+            |s| s.materials.substrate.youngs_modulus_gpa = -73.0,
+            "`materials.substrate.youngs_modulus_GPa` = -73",
+        ),
+        ("substrate nu", |s| s.materials.substrate.poisson_ratio = -1.0, "`materials.substrate.poisson_ratio` = -1"),
+        ("viscosity", |s| s.solvent.viscosity_pa_s = 0.0, "`solvent.viscosity_Pa_s` = 0: must be > 0"),
+        ("temperature", |s| s.solvent.temperature_c = -300.0, "`solvent.temperature_C` = -300: must be > -273.15"),
+        (
+            "restitution",
+            |s| s.forces.contact.restitution = 1.5,
+            "`forces.contact.restitution` = 1.5: must be in (0, 1]",
+        ),
+        (
+            "restitution 0",
+            |s| s.forces.contact.restitution = 0.0,
+            "`forces.contact.restitution` = 0: must be in (0, 1]",
+        ),
+        (
+            "restitution_substrate",
+            |s| s.forces.contact.restitution_substrate = 2.0,
+            "`forces.contact.restitution_substrate` = 2",
+        ),
+        (
+            "friction_sphere",
+            |s| s.forces.contact.friction_sphere = -0.2,
+            "`forces.contact.friction_sphere` = -0.2: must be >= 0",
+        ),
+        (
+            "friction_substrate",
+            |s| s.forces.contact.friction_substrate = f64::NAN,
+            "`forces.contact.friction_substrate` = NaN",
+        ),
+        ("zeta", |s| s.forces.dlvo.zeta_mv = -5000.0, "`forces.dlvo.zeta_mV` = -5000: must be in [-1000, 1000] mV"),
+        ("substrate zeta", |s| s.forces.dlvo.substrate_zeta_mv = f64::NAN, "`forces.dlvo.substrate_zeta_mV` = NaN"),
+        (
+            "electrolyte",
+            |s| s.forces.dlvo.electrolyte_mol_per_l = 0.0,
+            "`forces.dlvo.electrolyte_mol_per_L` = 0: must be in (0, 10] mol/L",
+        ),
+        ("valency", |s| s.forces.dlvo.valency = 0, "`forces.dlvo.valency` = 0: must be an integer in 1..=10"),
+        (
+            "permittivity",
+            |s| s.forces.dlvo.relative_permittivity = 0.5,
+            "`forces.dlvo.relative_permittivity` = 0.5: must be >= 1",
+        ),
+        (
+            "hamaker",
+            |s| s.forces.dlvo.hamaker_j = 1e-10,
+            "`forces.dlvo.hamaker_J` = 0.0000000001: must be finite with |A| <= 1e-16 J",
+        ),
+        (
+            "hamaker substrate",
+            |s| s.forces.dlvo.hamaker_substrate_j = f64::INFINITY,
+            "`forces.dlvo.hamaker_substrate_J` = inf",
+        ),
+        ("h_min", |s| s.forces.dlvo.h_min_nm = 0.0, "`forces.dlvo.h_min_nm` = 0: must be > 0"),
+        ("tolerance", |s| s.forces.dlvo.tolerance = 1.0, "`forces.dlvo.tolerance` = 1: must be in (0, 1)"),
+        (
+            "surface tension",
+            |s| s.forces.capillary.surface_tension_mn_per_m = -72.0,
+            "`forces.capillary.surface_tension_mN_per_m` = -72",
+        ),
+        (
+            "contact angle",
+            |s| s.forces.capillary.contact_angle_deg = 200.0,
+            "`forces.capillary.contact_angle_deg` = 200: must be in [0, 180] deg",
+        ),
+        (
+            "capillary length",
+            |s| s.forces.capillary.capillary_length_mm = 0.0,
+            "`forces.capillary.capillary_length_mm` = 0",
+        ),
+        (
+            "brownian without drag",
+            |s| s.forces.drag.enabled = false,
+            "forces.brownian.enabled = true requires forces.drag.enabled = true",
+        ),
+        ("dt", |s| s.integrator.dt_ns = 0.0, "`integrator.dt_ns` = 0: must be > 0"),
+        (
+            "interface both",
+            |s| s.interface.tabulated = Some(Tabulated { points_us_nm: vec![[0.0, 150.0]] }),
+            "not both",
+        ),
+        ("interface none", |s| s.interface.constant_rate = None, "give [interface.constant_rate]"),
+        (
+            "h0",
+            |s| s.interface.constant_rate.as_mut().unwrap().h0_nm = 0.0,
+            "`interface.constant_rate.h0_nm` = 0: must be > 0",
+        ),
+        (
+            "rate",
+            |s| s.interface.constant_rate.as_mut().unwrap().rate_mm_per_s = -10.0,
+            "`interface.constant_rate.rate_mm_per_s` = -10: must be >= 0",
+        ),
+        ("tabulated empty", |s| tab(s, vec![]), "needs at least one [t_us, h_nm] point"),
+        (
+            "tabulated time order",
+            |s| tab(s, vec![[0.0, 150.0], [0.0, 100.0]]),
+            "`interface.tabulated.points_us_nm (time)[1]` = 0: must be strictly increasing",
+        ),
+        (
+            "tabulated time finite",
+            |s| tab(s, vec![[f64::NAN, 150.0]]),
+            "`interface.tabulated.points_us_nm (time)[0]` = NaN: must be finite",
+        ),
+        (
+            "tabulated height",
+            |s| tab(s, vec![[0.0, 150.0], [1.0, -1.0]]),
+            "`interface.tabulated.points_us_nm (height)[1]` = -1: must be >= 0",
+        ),
+        ("no stop", |s| s.run.end_time_us = None, "no stop condition"),
+        ("end time", |s| s.run.end_time_us = Some(-1.0), "`run.end_time_us` = -1: must be > 0"),
+        ("stop h/d", |s| s.run.stop_at_h_over_d = Some(-0.1), "`run.stop_at_h_over_d` = -0.1: must be >= 0"),
+        ("output directory", |s| s.output.directory = " ".into(), "`output.directory`: must not be empty"),
+        (
+            "snapshot h/d",
+            |s| s.output.snapshot_h_over_d = vec![1.0, -2.0],
+            "`output.snapshot_h_over_d[1]` = -2: must be >= 0",
+        ),
+    ]
+}
+
+fn sphere() -> ExplicitSphere {
+    ExplicitSphere { x_nm: 10.0, y_nm: 10.0, z_nm: 25.0, radius_nm: 25.0, species: 0 }
+}
+fn rnd(s: &mut SceneFile) -> &mut dryfilm_io::scene::RandomParticles {
+    s.particles.random.as_mut().unwrap()
+}
+fn spheres(s: &mut SceneFile) -> &mut Vec<ExplicitSphere> {
+    s.particles.random = None;
+    s.particles.sphere = vec![sphere(), sphere()];
+    &mut s.particles.sphere
+}
+fn tab(s: &mut SceneFile, points: Vec<[f64; 2]>) {
+    s.interface.constant_rate = None;
+    s.interface.tabulated = Some(Tabulated { points_us_nm: points });
+    s.particles.random.as_mut().unwrap().film_thickness_nm = 50.0;
+}
+
+#[test]
+fn every_validation_rule_gives_an_error_naming_the_field() {
+    let cases = invalid_cases();
+    assert!(cases.len() >= 50);
+    for (rule, edit, expected) in cases {
+        let mut s = SceneFile::paper_monolayer();
+        edit(&mut s);
+        // directly …
+        let e = s.validate().unwrap_err().to_string();
+        assert!(e.contains(expected), "rule {rule}: expected {expected:?} in {e:?}");
+        // … and through a scene file, when TOML can hold the value (it has nan and inf too)
+        if let Ok(text) = s.to_toml_string() {
+            let e = SceneFile::from_toml_str(&text).unwrap_err().to_string();
+            assert!(e.contains(expected), "rule {rule} via TOML: expected {expected:?} in {e:?}");
+        }
+    }
+}
+
+#[test]
+fn error_messages_read_well() {
+    let mut s = SceneFile::paper_monolayer();
+    s.forces.contact.restitution = 1.5;
+    assert_eq!(
+        s.validate().unwrap_err().to_string(),
+        "invalid parameter `forces.contact.restitution` = 1.5: must be in (0, 1]"
+    );
+    assert!(
+        matches!(s.validate().unwrap_err(), dryfilm_core::Error::InvalidParameter { name, .. } if name == "forces.contact.restitution")
+    );
+}
+
+#[test]
+fn annotated_example_file_is_the_monolayer_preset() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/scenes/paper-monolayer.toml");
+    assert_eq!(SceneFile::load(path).unwrap(), SceneFile::paper_monolayer());
+}

@@ -1,0 +1,54 @@
+//! The writers of `dryfilm-io` as [`Observer`]s: attach them with
+//! [`Simulation::observe_every`](crate::Simulation::observe_every).
+//!
+//! ```no_run
+//! use dryfilm::io::{DryingCsv, XyzOptions, XyzWriter};
+//! # fn f(sim: &mut dryfilm::Simulation<(), (), (), (), dryfilm::integrate::Baoab>) -> dryfilm::Result<()> {
+//! sim.observe_every(1000, XyzWriter::create("runs/traj.xyz", XyzOptions::default())?);
+//! sim.observe_every(1000, DryingCsv::create("runs/series.csv", 2)?);
+//! # Ok(()) }
+//! ```
+
+use crate::observe::{Frame, Observer};
+use dryfilm_core::Result;
+use dryfilm_io::render::SnapshotRecorder;
+use dryfilm_io::{DryingCsv, Snapshot, XyzWriter};
+
+/// The io crate's view of a frame.
+pub fn snapshot<'a>(f: &Frame<'a>) -> Snapshot<'a> {
+    Snapshot {
+        step: f.step,
+        time: f.time,
+        dt: f.dt,
+        height: f.interface.height,
+        diameter: f.diameter,
+        particles: f.particles,
+        domain: f.domain,
+        max_overlap_ratio: f.max_overlap_ratio,
+        contacts: Some(f.contacts),
+    }
+}
+
+/// Appends an extended-XYZ frame per observation (flushed).
+impl Observer for XyzWriter {
+    fn observe(&mut self, f: &Frame<'_>) -> Result<()> {
+        self.write(&snapshot(f))
+    }
+    fn finish(&mut self, _f: &Frame<'_>) -> Result<()> {
+        self.flush()
+    }
+}
+
+/// Appends a row of the drying time series per observation (flushed).
+impl Observer for DryingCsv {
+    fn observe(&mut self, f: &Frame<'_>) -> Result<()> {
+        self.write(&snapshot(f))
+    }
+}
+
+/// Renders a snapshot whenever h/d first reaches one of the recorder's targets.
+impl Observer for SnapshotRecorder {
+    fn observe(&mut self, f: &Frame<'_>) -> Result<()> {
+        self.observe(&snapshot(f)).map(|_| ())
+    }
+}

@@ -24,6 +24,11 @@
 //! Units: SI `f64` everywhere; helpers such as [`units::nm`] read like the paper.
 #![warn(missing_docs)]
 
+/// The README's code blocks run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
+
 pub mod forces;
 pub mod observe;
 pub mod outputs;

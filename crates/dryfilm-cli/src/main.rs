@@ -1,0 +1,2 @@
+//! The `dryfilm` command line.
+fn main() {}

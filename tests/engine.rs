@@ -234,3 +234,41 @@ fn checkpoint_restart_continues_bit_identically() {
     assert!(matches!(other.restore(&c), Err(Error::Inconsistent(_))));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The same with the lateral capillary force reusing its visibility list
+/// between fresh searches: taking the checkpoint drops the list in the
+/// running simulation exactly as the restart does, so both stay identical.
+#[test]
+fn checkpoint_restart_with_cached_visibility_lists() {
+    let make = || {
+        let r = nm(25.0);
+        let domain = Domain::film(um(0.6), um(0.6)).unwrap();
+        let mut p = Particles::new();
+        for k in 0..60 {
+            let (x, y) = ((k % 8) as f64 * 2.9 * r + 0.3 * r * (k / 8) as f64, (k / 8) as f64 * 2.9 * r);
+            p.push_sphere(Vec3::new(x, y, r), r, &Material::silica(), 0).unwrap();
+        }
+        Scene::new(p, domain)
+            .pair(HertzMindlin::paper())
+            .wall(HertzMindlinWall::paper())
+            .body(VerticalCapillary::paper())
+            .force(LateralCapillary::paper().with_rebuild_threshold(0.02).unwrap())
+            .interface(|_t: f64| 0.625 * nm(50.0))
+            .integrator(Baoab::new(Langevin::paper()))
+            .dt(ns(0.01))
+            .seed(3)
+            .build()
+            .unwrap()
+    };
+    let mut a = make();
+    a.run_steps(700).unwrap();
+    let c = a.checkpoint();
+    a.run_steps(700).unwrap();
+    let mut b = make();
+    b.restore(&c).unwrap();
+    b.run_steps(700).unwrap();
+    assert_eq!(a.particles(), b.particles());
+    // The lateral force acted (the spheres moved towards each other).
+    let moved = a.particles().pos().iter().zip(c.particles.pos()).map(|(x, y)| (*x - *y).length()).fold(0.0, f64::max);
+    assert!(moved > 0.0);
+}

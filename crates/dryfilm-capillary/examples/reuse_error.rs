@@ -62,7 +62,7 @@ fn main() {
 
     let (mut p, d) = random_monolayer(356, 1.35e-6, R, 1);
     let n = p.len();
-    let deltas = [0.01, 0.05, 0.1, 0.2];
+    let deltas = [0.01, 0.02, 0.05, 0.1, 0.2];
     let mut laws: Vec<LateralCapillary> =
         deltas.iter().map(|&dl| LateralCapillary::paper().with_rebuild_threshold(dl).unwrap()).collect();
     let mut exact = LateralCapillary::paper().with_rebuild_threshold(0.0).unwrap();
@@ -76,7 +76,8 @@ fn main() {
     let start = p.pos().to_vec();
 
     for step in 0..steps {
-        let env = Environment { time: step as f64 * DT, interface: InterfaceState { height: height(step), velocity: 0.0 } };
+        let env =
+            Environment { time: step as f64 * DT, interface: InterfaceState { height: height(step), velocity: 0.0 } };
         let sys = SystemView { particles: &p, domain: &d, env: &env };
         let list = CellList::new(&p, &d, 2.0 * R);
         let q = list.query(&p, &d);

@@ -50,6 +50,32 @@
 //!
 //! Spheres that do not protrude take no part: they neither feel, exert nor
 //! hide anything.
+//!
+//! # Visibility-list reuse
+//!
+//! The search is by far the dominant cost (in a sparse layer ~100
+//! candidates per sphere, ~16 µs per sphere per evaluation), and β changes
+//! little while the spheres move little. So, like a Verlet list, a fresh
+//! search records the screened pairs (i, j, β̄_ij or β_ij/β_ji), and later
+//! evaluations reuse them with the **current** charges and separations
+//! (forces stay continuous in the positions; only β is frozen), until a
+//! protruding sphere has moved horizontally by more than δ_β (× the
+//! smallest protruding radius; measured choice
+//! [`RECOMMENDED_REBUILD_THRESHOLD`]), the protrusion set or the particles
+//! change, or an optional age cap is reached
+//! ([`LateralCapillary::with_rebuild_threshold`],
+//! [`LateralCapillary::with_max_list_age`]). δ_β = 0, the **default**,
+//! searches at every evaluation and keeps no list: the list is not part of
+//! a checkpoint, so with reuse on a restarted run is not bit-identical to
+//! an uninterrupted one unless both drop the list at the checkpoint step
+//! ([`LateralCapillary::invalidate`]). An evaluation that searches
+//! returns bitwise the forces of δ_β = 0; a reused one equals
+//! 2πγ Q_i Q_j β g(L̂)/L̂ · d summed over the cached pairs
+//! ([`LateralCapillary::screened_pairs`]) to rounding, and conserves
+//! momentum in symmetric mode. Reuse is an approximation of the
+//! screening, not of the pair law: measured force errors and the effect on
+//! aggregation kinetics are tabulated in the crate's documentation
+//! (docs/parts/capillary.md, "Visibility-list reuse").
 
 mod reuse;
 
@@ -63,11 +89,15 @@ use std::f64::consts::PI;
 pub const DISTANCE_TIE_TOLERANCE: f64 = 1e-10;
 /// Gaps between covered bearing intervals narrower than this are closed [rad].
 pub const ANGLE_TOLERANCE: f64 = 1e-12;
-/// Default visibility-list rebuild threshold δ_β / r [-]: the β list is
-/// searched afresh once a protruding sphere has moved horizontally by more
-/// than this fraction of the smallest protruding radius since the last
-/// search (see [`LateralCapillary::with_rebuild_threshold`]).
-pub const DEFAULT_REBUILD_THRESHOLD: f64 = 0.05;
+/// Recommended visibility-list rebuild threshold δ_β / r [-], for
+/// [`LateralCapillary::with_rebuild_threshold`]: the β list is searched
+/// afresh once a protruding sphere has moved horizontally by more than this
+/// fraction of the smallest protruding radius since the last search.
+/// Measured in a sparse Brownian monolayer: ~70× cheaper than searching
+/// every step, no detectable effect on the aggregation rate (0.05 r:
+/// +2.6 % contacts; 0.1 r: +12 %). Not the default (0: no reuse), which
+/// keeps restarts bit-identical.
+pub const RECOMMENDED_REBUILD_THRESHOLD: f64 = 0.02;
 
 /// Distance dependence of the lateral force.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -215,8 +245,9 @@ struct Scratch {
 /// arcs) and the visibility list: after the first evaluation of a system,
 /// evaluations do not allocate unless the system or the list grows.
 ///
-/// **Visibility-list reuse** (default on, δ_β = [`DEFAULT_REBUILD_THRESHOLD`]
-/// r): β is frozen between fresh searches, like a Verlet list; see
+/// **Visibility-list reuse** (off by default; recommended δ_β =
+/// [`RECOMMENDED_REBUILD_THRESHOLD`] r): β is frozen between fresh
+/// searches, like a Verlet list; see
 /// [`with_rebuild_threshold`](Self::with_rebuild_threshold).
 ///
 /// Determinism: β_ij is a function of the minimum-image separations alone,
@@ -269,15 +300,15 @@ impl Default for LateralCapillary {
 
 impl LateralCapillary {
     /// The force with the given parameters, 1/L law, symmetric screening,
-    /// maximum radius half the shorter box side, visibility-list reuse with
-    /// δ_β = [`DEFAULT_REBUILD_THRESHOLD`] r and no age cap.
+    /// maximum radius half the shorter box side, no visibility-list reuse
+    /// (δ_β = 0: a fresh search at every evaluation).
     pub fn new(params: CapillaryParams) -> Self {
         Self {
             params,
             law: LateralLaw::InverseDistance,
             screening: Screening::Symmetric,
             max_radius: None,
-            rebuild_threshold: DEFAULT_REBUILD_THRESHOLD,
+            rebuild_threshold: 0.0,
             max_list_age: u64::MAX,
             scratch: Scratch::default(),
             cache: reuse::VisCache::default(),
@@ -318,7 +349,8 @@ impl LateralCapillary {
     }
 
     /// Sets the visibility-list rebuild threshold `delta` = δ_β / r [-]
-    /// (≥ 0, finite; default [`DEFAULT_REBUILD_THRESHOLD`]).
+    /// (≥ 0, finite; default 0 = no reuse; recommended
+    /// [`RECOMMENDED_REBUILD_THRESHOLD`]).
     ///
     /// A fresh search records the screened pairs (i, j, β); later
     /// evaluations reuse them with the **current** charges Q_i, Q_j and
@@ -340,7 +372,8 @@ impl LateralCapillary {
     /// forces are then bitwise those without reuse). The evaluation that
     /// searches afresh returns bitwise the forces of `delta = 0`.
     pub fn with_rebuild_threshold(mut self, delta: f64) -> Result<Self> {
-        self.rebuild_threshold = dryfilm_core::error::check_non_negative("visibility rebuild threshold δ_β/r [-]", delta)?;
+        self.rebuild_threshold =
+            dryfilm_core::error::check_non_negative("visibility rebuild threshold δ_β/r [-]", delta)?;
         self.cache.clear();
         Ok(self)
     }
@@ -672,6 +705,9 @@ fn search<Q: NeighbourQuery, F: FnMut(&Cand, f64)>(
 }
 
 impl Force for LateralCapillary {
+    fn invalidate(&mut self) {
+        self.cache.clear();
+    }
     fn accumulate<Q: NeighbourQuery>(
         &mut self,
         sys: &SystemView<'_>,

@@ -15,7 +15,9 @@
 //!   visible ratio β of Fig. 3, a many-body
 //!   [`Force`](dryfilm_core::Force) that searches neighbours ring by ring
 //!   through any [`NeighbourQuery`](dryfilm_core::NeighbourQuery); g = 1/L
-//!   (paper) or q K₁(qL) ([`LateralLaw`]);
+//!   (paper) or q K₁(qL) ([`LateralLaw`]); the screening is cached and
+//!   reused, on request, while the spheres move less than δ_β (a
+//!   Verlet-like visibility list, [`RECOMMENDED_REBUILD_THRESHOLD`]);
 //! * [`LateralPair`]: the unscreened two-body law at a fixed charge, as a
 //!   [`PairForce`](dryfilm_core::PairForce);
 //! * [`bessel`]: K₀, K₁ (and I₀, I₁) in pure Rust.
@@ -64,6 +66,6 @@ pub use geometry::{
 };
 pub use lateral::{
     LateralCapillary, LateralLaw, LateralPair, LateralStats, ScreenedPair, Screening, Visible, ANGLE_TOLERANCE,
-    DEFAULT_REBUILD_THRESHOLD, DISTANCE_TIE_TOLERANCE,
+    DISTANCE_TIE_TOLERANCE, RECOMMENDED_REBUILD_THRESHOLD,
 };
 pub use vertical::VerticalCapillary;

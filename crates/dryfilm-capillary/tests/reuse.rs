@@ -6,7 +6,7 @@
 mod common;
 
 use common::*;
-use dryfilm_capillary::{LateralCapillary, LateralLaw, Screening, DEFAULT_REBUILD_THRESHOLD};
+use dryfilm_capillary::{LateralCapillary, LateralLaw, Screening, RECOMMENDED_REBUILD_THRESHOLD};
 use dryfilm_core::{BruteForceQuery, Domain, Force, Particles, SystemView, Vec3};
 
 /// FNV-1a over the bits of the force components.
@@ -36,6 +36,11 @@ fn eval(law: &mut LateralCapillary, p: &Particles, d: &Domain, h: f64) -> Vec<Ve
 
 fn exact() -> LateralCapillary {
     LateralCapillary::paper().with_rebuild_threshold(0.0).unwrap()
+}
+
+/// The paper's law with the recommended visibility-list reuse.
+fn reusing() -> LateralCapillary {
+    LateralCapillary::paper().with_rebuild_threshold(RECOMMENDED_REBUILD_THRESHOLD).unwrap()
 }
 
 /// Moves every sphere horizontally by up to `amp` [m] in x and y (wrapped).
@@ -77,7 +82,7 @@ fn zero_threshold_and_fresh_searches_are_bitwise_the_pre_reuse_code() {
     let (p, d) = random_layer(150, 1.0e-6, R, R, 0.8, 7);
     let (p2, d2) = random_layer(120, 0.9e-6, R, 2.0 * R, 0.7, 3);
     let bessel = LateralLaw::BesselK1 { q: 1e7 };
-    for delta in [0.0, DEFAULT_REBUILD_THRESHOLD, 0.3] {
+    for delta in [0.0, RECOMMENDED_REBUILD_THRESHOLD, 0.3] {
         let mk = || LateralCapillary::paper().with_rebuild_threshold(delta).unwrap();
         // a fresh law: its first evaluation is a fresh search
         let a = forces(&mut mk(), &p, &d, R, 2.0 * R);
@@ -106,7 +111,12 @@ fn reused_forces_equal_the_recomputation_from_the_cached_beta() {
         (Screening::Symmetric, LateralLaw::BesselK1 { q: 1.0 / (20.0 * R) }),
     ] {
         let (mut p, d) = random_layer(150, 1.0e-6, R, R, 0.8, 7);
-        let mut law = LateralCapillary::paper().with_screening(screening).with_law(law_kind).unwrap();
+        let mut law = LateralCapillary::paper()
+            .with_screening(screening)
+            .with_law(law_kind)
+            .unwrap()
+            .with_rebuild_threshold(0.05)
+            .unwrap();
         let mut h = R;
         let f0 = eval(&mut law, &p, &d, h);
         let scale = sum_abs(&f0);
@@ -159,7 +169,7 @@ fn a_rebuild_gives_the_fresh_forces_exactly() {
     assert!(rebuilds >= 3, "{rebuilds} rebuilds");
     assert_eq!(law.rebuilds(), rebuilds + 1);
     // age cap: a fresh search every third evaluation, even at rest
-    let mut law = LateralCapillary::paper().with_max_list_age(3).unwrap();
+    let mut law = reusing().with_max_list_age(3).unwrap();
     let rebuilt: Vec<bool> = (0..7).map(|_| (eval(&mut law, &p, &d, R), law.stats().rebuilt).1).collect();
     assert_eq!(rebuilt, [true, false, false, true, false, false, true]);
 }
@@ -186,8 +196,9 @@ fn threshold_is_a_horizontal_displacement_of_delta_times_the_smallest_radius() {
         }
     }
     // crossing the periodic boundary is a small move, not a jump by a period
-    let (mut p, d) = (spheres(&[Vec3::new(1e-12, 0.5e-6, R), Vec3::new(0.3e-6, 0.5e-6, R)], R), Domain::film(1e-6, 1e-6).unwrap());
-    let mut law = LateralCapillary::paper();
+    let (mut p, d) =
+        (spheres(&[Vec3::new(1e-12, 0.5e-6, R), Vec3::new(0.3e-6, 0.5e-6, R)], R), Domain::film(1e-6, 1e-6).unwrap());
+    let mut law = reusing();
     let f0 = eval(&mut law, &p, &d, R);
     p.pos_mut()[0] = d.wrap(p.pos()[0] - Vec3::new(2e-12, 0.0, 0.0));
     let f = eval(&mut law, &p, &d, R);
@@ -203,7 +214,7 @@ fn threshold_is_a_horizontal_displacement_of_delta_times_the_smallest_radius() {
 fn a_sphere_leaving_or_reaching_the_interface_forces_a_rebuild() {
     let h = 2.0 * R;
     let (p0, d) = random_layer(100, 0.9e-6, R, h, 1.0, 4);
-    let mut law = LateralCapillary::paper();
+    let mut law = reusing();
     let f0 = eval(&mut law, &p0, &d, h);
     let k = (0..p0.len()).max_by(|&a, &b| f0[a].length().total_cmp(&f0[b].length())).unwrap();
     assert!(law.screened_pairs().any(|s| s.i == k || s.j == k));
@@ -257,7 +268,7 @@ fn momentum_is_conserved_while_reusing() {
 #[test]
 fn storage_order_box_radius_and_parameters_invalidate_the_list() {
     let (p, d) = random_layer(80, 0.8e-6, R, R, 1.0, 6);
-    let mut law = LateralCapillary::paper();
+    let mut law = reusing();
     eval(&mut law, &p, &d, R);
     eval(&mut law, &p, &d, R);
     assert!(!law.stats().rebuilt);
@@ -301,10 +312,11 @@ fn reuse_is_deterministic() {
         }
         hashes
     };
-    let mut a = LateralCapillary::paper();
+    let mk = || LateralCapillary::paper().with_rebuild_threshold(0.05).unwrap();
+    let mut a = mk();
     let first = run(&mut a);
     assert!(a.rebuilds() > 1 && a.rebuilds() < 30);
-    assert_eq!(run(&mut LateralCapillary::paper()), first);
+    assert_eq!(run(&mut mk()), first);
 }
 
 #[test]
@@ -315,6 +327,8 @@ fn builder_errors_are_typed() {
     }
     let e = LateralCapillary::paper().with_max_list_age(0).unwrap_err().to_string();
     assert!(e.contains("list age"), "{e}");
+    // reuse is off by default
     let law = LateralCapillary::paper();
-    assert_eq!((law.rebuild_threshold(), law.max_list_age()), (DEFAULT_REBUILD_THRESHOLD, u64::MAX));
+    assert_eq!((law.rebuild_threshold(), law.max_list_age()), (0.0, u64::MAX));
+    assert_eq!(reusing().rebuild_threshold(), RECOMMENDED_REBUILD_THRESHOLD);
 }

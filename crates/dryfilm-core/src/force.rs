@@ -239,7 +239,7 @@ pub trait BodyForce: Send + Sync {
 
 /// Neighbour queries a many-body [`Force`] may make; implemented by the grid
 /// (and by [`BruteForceQuery`] for tests), so force crates never depend on it.
-pub trait NeighbourQuery {
+pub trait NeighbourQuery: Sync {
     /// Calls `f(j, d)` once for every particle `j != i` whose centre lies within
     /// `radius` [m] of particle `i` (storage index), with `d = x_j − x_i`
     /// (minimum image). `radius` must not exceed half the shortest period.
@@ -286,6 +286,11 @@ pub trait Force: Send + Sync {
     fn active(&self) -> bool {
         true
     }
+    /// Drops cached state (e.g. neighbour or visibility lists) so that the
+    /// next evaluation starts afresh. The engine calls it when a checkpoint
+    /// is taken and when one is restored, so that a restarted run takes the
+    /// same decisions as the uninterrupted one. Default: nothing cached.
+    fn invalidate(&mut self) {}
 }
 
 /// Minimum-image brute-force [`NeighbourQuery`] (O(N) per query): the
@@ -462,6 +467,11 @@ impl<M: Force> Force for Option<M> {
     fn active(&self) -> bool {
         self.as_ref().is_some_and(M::active)
     }
+    fn invalidate(&mut self) {
+        if let Some(m) = self {
+            m.invalidate();
+        }
+    }
 }
 
 fn sum_energies(parts: &[Option<f64>]) -> Option<f64> {
@@ -521,6 +531,9 @@ macro_rules! impl_tuples {
             fn accumulate<Q: NeighbourQuery>(&mut self, sys: &SystemView<'_>, q: &Q, f: &mut [Vec3], t: &mut [Vec3]) -> Result<()> {
                 $( if self.$idx.active() { self.$idx.accumulate(sys, q, f, t)?; } )+
                 Ok(())
+            }
+            fn invalidate(&mut self) {
+                $( self.$idx.invalidate(); )+
             }
             fn active(&self) -> bool {
                 false $(|| self.$idx.active())+

@@ -33,6 +33,7 @@ pub mod forces;
 pub mod observe;
 pub mod outputs;
 pub mod placement;
+pub mod scenes;
 pub mod sim;
 
 pub use dryfilm_analysis as analysis;

@@ -391,7 +391,12 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
     /// name and the current forces. The laws, the interface law and the
     /// integrator are code: a restart builds the same scene and calls
     /// [`restore`](Self::restore).
-    pub fn checkpoint(&self) -> Checkpoint<P::History, W::History> {
+    ///
+    /// Taking a checkpoint also drops the many-body laws' cached lists
+    /// ([`Force::invalidate`]), exactly as a restart does, so the continued
+    /// and the restarted run stay bit-identical.
+    pub fn checkpoint(&mut self) -> Checkpoint<P::History, W::History> {
+        self.many.invalidate();
         let mut c = Checkpoint::new(self.particles.clone(), self.domain, self.step, self.time, self.dt, self.seed);
         c.pair_histories = self.pair_list.histories();
         c.wall_histories = self.wall_history.clone();
@@ -404,7 +409,7 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
     }
 
     /// Writes [`checkpoint`](Self::checkpoint) atomically (temp file + rename) to `path`.
-    pub fn write_checkpoint(&self, path: impl AsRef<std::path::Path>) -> Result<()> {
+    pub fn write_checkpoint(&mut self, path: impl AsRef<std::path::Path>) -> Result<()> {
         self.checkpoint().write_atomic(path)
     }
 
@@ -433,6 +438,7 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
         if c.wall_histories.len() != n || (!c.forces.is_empty() && (c.forces.len() != n || c.torques.len() != n)) {
             return Err(Error::Inconsistent("checkpoint arrays do not match its particle count".into()));
         }
+        self.many.invalidate();
         self.particles = c.particles.clone();
         self.step = c.step;
         self.time = c.time;

@@ -100,12 +100,12 @@ impl VisCache {
                 let r = self.reference[k];
                 let (mut ux, mut uy) = (x.x - r[0], x.y - r[1]);
                 // minimum image (only needed beyond half a period)
-                if !(ux.abs() <= half_x && uy.abs() <= half_y) {
+                if ux.abs() > half_x || uy.abs() > half_y {
                     let u = sys.domain.min_image(Vec3::new(ux, uy, 0.0));
                     (ux, uy) = (u.x, u.y);
                 }
-                // written so that NaN fails
-                if !(ux * ux + uy * uy <= thr2) {
+                let u2 = ux * ux + uy * uy;
+                if u2 > thr2 || u2.is_nan() {
                     return false;
                 }
                 self.disp[k] = [ux, uy];
@@ -184,7 +184,9 @@ impl VisCache {
     pub fn evaluate(&self, charge: &[f64], law: LateralLaw, two_pi_gamma: f64, force: &mut [Vec3]) {
         match law {
             // g(L̂)/L̂ = 1/L̂², L̂ = max(L, lc)
-            LateralLaw::InverseDistance => self.evaluate_with(charge, two_pi_gamma, force, |l2, lc| 1.0 / l2.max(lc * lc)),
+            LateralLaw::InverseDistance => {
+                self.evaluate_with(charge, two_pi_gamma, force, |l2, lc| 1.0 / l2.max(lc * lc))
+            }
             LateralLaw::BesselK1 { q } => self.evaluate_with(charge, two_pi_gamma, force, move |l2, lc| {
                 let lh = l2.sqrt().max(lc);
                 q * k0_k1(q * lh).1 / lh

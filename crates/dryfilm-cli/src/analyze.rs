@@ -1,0 +1,114 @@
+//! `dryfilm analyze`: per-layer metrics of one frame of an extended-XYZ file.
+
+use crate::{CliError, CliResult};
+use dryfilm::analysis::{analyze, AnalysisOptions, LayerReport, Report};
+use dryfilm::io::read_xyz;
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Metrics of one layer, as in `summary.json` and `dryfilm analyze --json`.
+/// Metrics of an empty or degenerate layer are `null`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LayerJson {
+    /// Layer number (1 = on the substrate).
+    pub layer: usize,
+    /// Spheres in the layer.
+    pub count: usize,
+    /// Coverage Σ 2√3 r² / A [-].
+    pub coverage: Option<f64>,
+    /// Voronoi index of order (fraction of equilateral hexagonal cells) [-].
+    pub iof: Option<f64>,
+    /// Global hexatic order |⟨ψ6⟩| [-].
+    pub psi6: Option<f64>,
+    /// Mean local hexatic order ⟨|ψ6|⟩ [-].
+    pub psi6_mean: Option<f64>,
+    /// Voronoi entropy −Σ P_n ln P_n [-].
+    pub voronoi_entropy: Option<f64>,
+    /// Delaunay IOF [-].
+    pub delaunay_iof: Option<f64>,
+    /// Mean number of Voronoi neighbours [-].
+    pub mean_coordination: Option<f64>,
+}
+
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+impl From<&LayerReport> for LayerJson {
+    fn from(l: &LayerReport) -> Self {
+        Self {
+            layer: l.layer,
+            count: l.count,
+            coverage: finite(l.coverage),
+            iof: finite(l.iof),
+            psi6: finite(l.psi6_global),
+            psi6_mean: finite(l.psi6_mean),
+            voronoi_entropy: finite(l.entropy),
+            delaunay_iof: finite(l.delaunay_iof),
+            mean_coordination: finite(l.mean_coordination),
+        }
+    }
+}
+
+/// `dryfilm analyze --json` output.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AnalyzeJson {
+    /// Per-layer metrics, layer 1 first.
+    pub layers: Vec<LayerJson>,
+    /// Spheres in no layer.
+    pub suspended: usize,
+}
+
+impl From<&Report> for AnalyzeJson {
+    fn from(r: &Report) -> Self {
+        Self { layers: r.layers.iter().map(LayerJson::from).collect(), suspended: r.suspended }
+    }
+}
+
+/// Analyses frame `frame` of `path` (0-based; negative counts from the end,
+/// −1 = last; `None` = last). Needs the `radius` column and a `Lattice`.
+pub fn analyze_file(path: &Path, frame: Option<i64>) -> CliResult<(usize, usize, Report)> {
+    let frames = read_xyz(path)?;
+    let n = frames.len();
+    if n == 0 {
+        return Err(CliError::Other(format!("{}: no frames", path.display())));
+    }
+    let k = frame.unwrap_or(-1);
+    let idx = if k < 0 { n as i64 + k } else { k };
+    if idx < 0 || idx >= n as i64 {
+        return Err(CliError::Other(format!(
+            "--frame {k}: {} has {n} frames (0..{n}, or -1 for the last)",
+            path.display()
+        )));
+    }
+    let f = &frames[idx as usize];
+    let radius = f
+        .radius
+        .as_ref()
+        .ok_or_else(|| CliError::Other(format!("{}: frame {idx} has no `radius` column", path.display())))?;
+    let domain = f.domain()?;
+    let report = analyze(&f.pos, radius, &domain, &AnalysisOptions::default())?;
+    Ok((idx as usize, n, report))
+}
+
+/// A text table of `report`.
+pub fn table(report: &Report) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "{:>5} {:>6} {:>9} {:>7} {:>7} {:>9}", "layer", "count", "coverage", "IOF", "psi6", "entropy");
+    let fmt = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3}"));
+    for l in report.layers.iter().map(LayerJson::from) {
+        let _ = writeln!(
+            s,
+            "{:>5} {:>6} {:>9} {:>7} {:>7} {:>9}",
+            l.layer,
+            l.count,
+            fmt(l.coverage),
+            fmt(l.iof),
+            fmt(l.psi6),
+            fmt(l.voronoi_entropy)
+        );
+    }
+    let _ = writeln!(s, "suspended: {} of {}", report.suspended, report.total);
+    s
+}

@@ -1,0 +1,407 @@
+//! Simulations from scene files, and the named presets.
+//!
+//! Every scene file builds the same concrete simulation type, [`FilmSim`]:
+//! each force is an `Option` switched by the file's `[forces]` section, and
+//! the integrator is chosen at run time ([`AnyIntegrator`]), so a program
+//! (the `dryfilm` command line) handles any scene with one type.
+//!
+//! ```
+//! use dryfilm::scenes;
+//! let mut scene = scenes::preset("paper-monolayer")?;
+//! // A reduced version: 30 spheres in a 0.3 µm box, 20 steps.
+//! scene.domain.lx_nm = 300.0;
+//! scene.domain.ly_nm = 300.0;
+//! scene.particles.random.as_mut().unwrap().count = 30;
+//! let mut sim = scenes::build(&scene)?;
+//! sim.run_steps(20)?;
+//! assert_eq!(sim.step_count(), 20);
+//! # Ok::<(), dryfilm::Error>(())
+//! ```
+//!
+//! Presets ([`PRESETS`]):
+//!
+//! | name | what |
+//! |---|---|
+//! | `paper-monolayer` | the paper's coverage 1.0 (841 spheres), explicit Euler, dt = 0.01 ns, 15 µs |
+//! | `paper-bilayer` | the paper's coverage 2.0 (1683 spheres), as above |
+//! | `recommended-monolayer` | the same physics plus rotational drag, BAOAB at dt = [`RECOMMENDED_DT_NS`] |
+//! | `recommended-bilayer` | likewise for coverage 2.0 |
+//!
+//! The paper's explicit Euler at dt = 0.01 ns is stable with the default
+//! material (silica, e = 0.5): its contact stability limit is 0.0124 ns
+//! (docs/parts/integrate.md §5), so the paper presets keep the paper's
+//! choice; the time-step advisor's accuracy warnings land in
+//! [`Simulation::warnings`].
+
+use crate::placement::FilmPacking;
+use crate::sim::{Scene, Simulation};
+use dryfilm_capillary::{CapillaryParams, Closure, LateralCapillary, LateralLaw, Screening, VerticalCapillary};
+use dryfilm_contact::{HertzMindlin, HertzMindlinWall, TangentialModel};
+use dryfilm_core::units::nm;
+use dryfilm_core::{ConstantEvaporation, Error, PairForce, Particles, Result, TabulatedInterface, WallForce};
+use dryfilm_dlvo::{Dlvo, DlvoParams, DlvoWall, Electrolyte, VdwForm};
+use dryfilm_integrate::advisor::{AdvisorInput, ContactLoad, DtPolicy};
+use dryfilm_integrate::{AnyIntegrator, Langevin, Scheme};
+use dryfilm_io::checkpoint::Checkpoint;
+use dryfilm_io::scene::{self as sf, SceneFile};
+
+/// Sphere–sphere laws of a [`FilmSim`]: contact and DLVO, each switchable.
+pub type FilmPair = (Option<HertzMindlin>, Option<Dlvo>);
+/// Sphere–substrate laws of a [`FilmSim`]: contact and DLVO, each switchable.
+pub type FilmWall = (Option<HertzMindlinWall>, Option<DlvoWall>);
+/// The one simulation type every scene file builds.
+pub type FilmSim = Simulation<FilmPair, FilmWall, Option<VerticalCapillary>, Option<LateralCapillary>, AnyIntegrator>;
+/// A checkpoint of a [`FilmSim`].
+pub type FilmCheckpoint = Checkpoint<<FilmPair as PairForce>::History, <FilmWall as WallForce>::History>;
+
+/// Time step of the `recommended-*` presets \[ns\]: BAOAB at half its
+/// contact stability limit (0.0433 ns for silica, e = 0.5; the advisor's
+/// 0.5 × contact-limit rule). Provisional until the accuracy study shows the
+/// largest dt that leaves the monolayer result unchanged within statistics.
+pub const RECOMMENDED_DT_NS: f64 = 0.02;
+
+/// A named scene.
+#[derive(Debug, Clone, Copy)]
+pub struct Preset {
+    /// Name on the command line (`paper-monolayer`…).
+    pub name: &'static str,
+    /// One-line description.
+    pub description: &'static str,
+    make: fn() -> SceneFile,
+}
+
+impl Preset {
+    /// The preset's full scene.
+    pub fn scene(&self) -> SceneFile {
+        (self.make)()
+    }
+}
+
+/// Every preset, in the order `dryfilm presets` lists them.
+pub const PRESETS: [Preset; 4] = [
+    Preset {
+        name: "paper-monolayer",
+        description:
+            "the paper's coverage 1.0: 841 spheres (d = 50 nm), 1.35 um box, explicit Euler, dt = 0.01 ns, 15 us",
+        make: SceneFile::paper_monolayer,
+    },
+    Preset {
+        name: "paper-bilayer",
+        description:
+            "the paper's coverage 2.0: 1683 spheres (d = 50 nm), 1.35 um box, explicit Euler, dt = 0.01 ns, 15 us",
+        make: SceneFile::paper_bilayer,
+    },
+    Preset {
+        name: "recommended-monolayer",
+        description: "paper-monolayer physics + rotational drag, BAOAB at dt = 0.02 ns",
+        make: recommended_monolayer,
+    },
+    Preset {
+        name: "recommended-bilayer",
+        description: "paper-bilayer physics + rotational drag, BAOAB at dt = 0.02 ns",
+        make: recommended_bilayer,
+    },
+];
+
+/// The preset called `name`; the error lists the known names.
+pub fn preset(name: &str) -> Result<SceneFile> {
+    PRESETS.iter().find(|p| p.name == name).map(Preset::scene).ok_or_else(|| {
+        let names: Vec<&str> = PRESETS.iter().map(|p| p.name).collect();
+        Error::Inconsistent(format!("unknown preset `{name}`: expected one of {}", names.join(", ")))
+    })
+}
+
+fn recommended(mut s: SceneFile, name: &str, what: &str) -> SceneFile {
+    s.name = name.into();
+    s.description = format!("{what} with rotational drag, BAOAB at dt = {RECOMMENDED_DT_NS} ns");
+    s.forces.drag.rotational = true;
+    s.integrator = sf::IntegratorSection { scheme: sf::SchemeName::Baoab, dt_ns: RECOMMENDED_DT_NS };
+    s.output.directory = format!("output/{name}");
+    s
+}
+
+/// `recommended-monolayer`: [`SceneFile::paper_monolayer`] with rotational
+/// drag, BAOAB at dt = [`RECOMMENDED_DT_NS`].
+pub fn recommended_monolayer() -> SceneFile {
+    recommended(SceneFile::paper_monolayer(), "recommended-monolayer", "paper monolayer (coverage 1.0)")
+}
+
+/// `recommended-bilayer`: [`SceneFile::paper_bilayer`] with rotational drag,
+/// BAOAB at dt = [`RECOMMENDED_DT_NS`].
+pub fn recommended_bilayer() -> SceneFile {
+    recommended(SceneFile::paper_bilayer(), "recommended-bilayer", "paper bilayer (coverage 2.0)")
+}
+
+/// The force laws of a scene file, each `None` when switched off.
+#[derive(Debug, Clone)]
+pub struct FilmLaws {
+    /// Sphere–sphere: Hertz–Mindlin contact, DLVO.
+    pub pair: FilmPair,
+    /// Sphere–substrate: Hertz–Mindlin contact, DLVO.
+    pub wall: FilmWall,
+    /// Vertical capillary force.
+    pub vertical: Option<VerticalCapillary>,
+    /// Lateral immersion force.
+    pub lateral: Option<LateralCapillary>,
+}
+
+/// The force laws of `scene` (validated), in SI.
+pub fn laws(scene: &SceneFile) -> Result<FilmLaws> {
+    let f = &scene.forces;
+    let sphere = scene.materials.sphere.to_material()?;
+    let substrate = scene.materials.substrate.to_material()?;
+    let c = &f.contact;
+    let tangential = match c.tangential {
+        sf::TangentialModel::EnergyConserving => TangentialModel::EnergyConserving,
+        sf::TangentialModel::Displacement => TangentialModel::Displacement,
+    };
+    let (contact, contact_wall) = if c.enabled {
+        (
+            Some(
+                HertzMindlin::from_materials(&sphere, &sphere, c.restitution, c.friction_sphere)?
+                    .with_tangential_model(tangential),
+            ),
+            Some(
+                HertzMindlinWall::from_materials(&sphere, &substrate, c.restitution_substrate, c.friction_substrate)?
+                    .with_tangential_model(tangential),
+            ),
+        )
+    } else {
+        (None, None)
+    };
+    let d = &f.dlvo;
+    let (dlvo, dlvo_wall) = if d.enabled {
+        let solvent = scene.solvent()?;
+        let params = DlvoParams {
+            electrolyte: Electrolyte::in_solvent(
+                d.electrolyte_mol_per_l,
+                d.valency,
+                d.relative_permittivity,
+                &solvent,
+            )?,
+            particle_zeta: vec![d.zeta()],
+            substrate_zeta: d.substrate_zeta(),
+            hamaker: d.hamaker_j,
+            hamaker_substrate: d.hamaker_substrate_j,
+            h_min: d.h_min(),
+            form: match d.vdw_form {
+                sf::VdwForm::SmallGap => VdwForm::SmallGap,
+                sf::VdwForm::Hamaker => VdwForm::Hamaker,
+            },
+            tolerance: d.tolerance,
+        };
+        (Some(params.pair()?), Some(params.wall()?))
+    } else {
+        (None, None)
+    };
+    let k = &f.capillary;
+    let q = k.inverse_capillary_length();
+    let params = CapillaryParams::new(k.surface_tension(), k.contact_angle())?.with_closure(match k.closure {
+        sf::Closure::Flat => Closure::FlatFilm,
+        sf::Closure::K0 => Closure::K0 { q },
+    })?;
+    let vertical = (k.enabled && k.vertical).then(|| VerticalCapillary::new(params));
+    let lateral = if k.enabled && k.lateral {
+        let law = match k.lateral_law {
+            sf::LateralLaw::InverseDistance => LateralLaw::InverseDistance,
+            sf::LateralLaw::BesselK1 => LateralLaw::BesselK1 { q },
+        };
+        let screening = match k.screening {
+            sf::Screening::Symmetric => Screening::Symmetric,
+            sf::Screening::OneSided => Screening::OneSided,
+        };
+        Some(LateralCapillary::new(params).with_law(law)?.with_screening(screening))
+    } else {
+        None
+    };
+    Ok(FilmLaws { pair: (contact, dlvo), wall: (contact_wall, dlvo_wall), vertical, lateral })
+}
+
+/// The thermostat of `scene`: drag, rotational drag, noise and solvent.
+pub fn langevin(scene: &SceneFile) -> Result<Langevin> {
+    let l = Langevin {
+        solvent: scene.solvent()?,
+        brownian: scene.forces.brownian.enabled,
+        drag: scene.forces.drag.enabled,
+        rotational: scene.forces.drag.rotational,
+    };
+    l.validate()?;
+    Ok(l)
+}
+
+/// The integrator of `scene` (scheme and [`langevin`]).
+pub fn integrator(scene: &SceneFile) -> Result<AnyIntegrator> {
+    let langevin = langevin(scene)?;
+    let scheme: Scheme = scene.integrator.scheme.as_str().parse()?;
+    AnyIntegrator::try_new(scheme, langevin)
+}
+
+/// The initial spheres of `scene`: the random film packing of
+/// `[particles.random]` or the explicit `[[particles.sphere]]` list, at rest.
+pub fn particles(scene: &SceneFile) -> Result<Particles> {
+    let domain = scene.domain()?;
+    let material = scene.materials.sphere.to_material()?;
+    if let Some(r) = &scene.particles.random {
+        let placed = FilmPacking::monodisperse(r.count, nm(r.radius_nm), nm(r.film_thickness_nm))
+            .seed(r.seed)
+            .sweeps(r.sweeps)
+            .clearance(nm(r.clearance_nm))
+            .place(&domain, &material)?;
+        if r.species == 0 {
+            return Ok(placed);
+        }
+        let mut p = Particles::with_capacity(placed.len());
+        for (x, rad) in placed.pos().iter().zip(placed.radius()) {
+            p.push_sphere(*x, *rad, &material, r.species)?;
+        }
+        return Ok(p);
+    }
+    let mut p = Particles::with_capacity(scene.particles.sphere.len());
+    for s in &scene.particles.sphere {
+        p.push_sphere(s.position(), s.radius(), &material, s.species)?;
+    }
+    Ok(p)
+}
+
+/// The time-step advisor's view of `scene` (mean radius, its materials and
+/// restitution, reference load 2πγr).
+pub fn advisor_input(scene: &SceneFile) -> Result<AdvisorInput> {
+    let r = 0.5 * scene.diameter();
+    let sphere = scene.materials.sphere.to_material()?;
+    let substrate = scene.materials.substrate.to_material()?;
+    let gamma = scene.forces.capillary.surface_tension();
+    Ok(AdvisorInput {
+        substrate: Some(substrate),
+        restitution: Some(scene.forces.contact.restitution),
+        load: ContactLoad::Force(2.0 * std::f64::consts::PI * gamma * r),
+        ..AdvisorInput::new(sphere, r)
+    })
+}
+
+/// Builds the simulation of `scene` (validated first): particles, box,
+/// interface, every switched-on force, integrator, dt, noise seed
+/// (`run.seed`) and threads (`run.threads`). The time-step advisor checks
+/// dt: a dt beyond a stability limit is an [`Error::TimeStep`], accuracy
+/// warnings land in [`Simulation::warnings`].
+pub fn build(scene: &SceneFile) -> Result<FilmSim> {
+    scene.validate()?;
+    build_with(scene, particles(scene)?)
+}
+
+/// As [`build`] with the given initial `particles` instead of the scene's
+/// (the scene is validated).
+pub fn build_with(scene: &SceneFile, particles: Particles) -> Result<FilmSim> {
+    scene.validate()?;
+    let domain = scene.domain()?;
+    let laws = laws(scene)?;
+    let s = Scene::new(particles, domain)
+        .pair(laws.pair)
+        .wall(laws.wall)
+        .body(laws.vertical)
+        .force(laws.lateral)
+        .integrator(integrator(scene)?)
+        .dt(scene.dt())
+        .seed(scene.run.seed)
+        .threads(scene.run.threads)
+        .diameter(scene.diameter())
+        .check_dt(advisor_input(scene)?, DtPolicy::Error);
+    let s = match (&scene.interface.constant_rate, &scene.interface.tabulated) {
+        (Some(c), None) => {
+            s.interface(ConstantEvaporation::new(nm(c.h0_nm), dryfilm_core::units::mm_per_s(c.rate_mm_per_s))?)
+        }
+        (None, Some(t)) => {
+            let pts: Vec<(f64, f64)> =
+                t.points_us_nm.iter().map(|p| (dryfilm_core::units::us(p[0]), nm(p[1]))).collect();
+            s.interface(TabulatedInterface::new(&pts)?)
+        }
+        _ => return Err(Error::Inconsistent("interface: give exactly one of constant_rate and tabulated".into())),
+    };
+    s.build()
+}
+
+/// Rebuilds the simulation of `scene` around the state of checkpoint `c`
+/// (written by a run of the same scene): the scene is built with the
+/// checkpoint's particles in place of its placement, then
+/// [`Simulation::restore`] takes over the state. A run that continues from
+/// a checkpoint this way is bit-identical to any other continuation through
+/// this function from the same checkpoint (the `dryfilm` command line
+/// reloads its own periodic checkpoints this way, so `dryfilm resume`
+/// reproduces the original run exactly).
+pub fn restore(scene: &SceneFile, c: &FilmCheckpoint) -> Result<FilmSim> {
+    let mut sim = build_with(scene, c.particles.clone())?;
+    sim.restore(c)?;
+    Ok(sim)
+}
+
+/// When a run of a scene stops: at `run.end_time_us` and/or when h/d falls
+/// to `run.stop_at_h_over_d`, whichever comes first.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StopRule {
+    /// End time \[s\].
+    pub end_time: Option<f64>,
+    /// h/d to stop at [-].
+    pub h_over_d: Option<f64>,
+}
+
+impl StopRule {
+    /// The stop rule of `scene`.
+    pub fn of(scene: &SceneFile) -> Self {
+        Self { end_time: scene.end_time(), h_over_d: scene.run.stop_at_h_over_d }
+    }
+
+    /// True when a run at `time` \[s\] with step `dt` \[s\] and film thickness
+    /// ratio `h_over_d` [-] is done (the step closest to the end time from
+    /// below or on it ends the run, as in [`Simulation::run_to_time`]).
+    pub fn reached(&self, time: f64, dt: f64, h_over_d: f64) -> bool {
+        self.end_time.is_some_and(|t| time + 0.5 * dt >= t || dt == 0.0) || self.h_over_d.is_some_and(|x| h_over_d <= x)
+    }
+
+    /// The step count at which the end time is reached with step `dt` \[s\]
+    /// (`None` without an end time); for progress estimates.
+    pub fn end_step(&self, dt: f64) -> Option<u64> {
+        self.end_time.map(|t| if dt > 0.0 { (t / dt - 0.5).ceil().max(0.0) as u64 } else { 0 })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn small(mut s: SceneFile) -> SceneFile {
+        s.domain.lx_nm = 300.0;
+        s.domain.ly_nm = 300.0;
+        s.particles.random.as_mut().unwrap().count = 30;
+        s
+    }
+
+    #[test]
+    fn every_preset_parses_back_and_builds_reduced() {
+        for p in PRESETS {
+            let s = p.scene();
+            assert_eq!(s.name, p.name);
+            let back = SceneFile::from_toml_str(&s.to_toml_string().unwrap()).unwrap();
+            assert_eq!(back, s);
+            let mut sim = build(&small(s)).unwrap();
+            sim.run_steps(5).unwrap();
+        }
+        assert!(preset("nope").unwrap_err().to_string().contains("paper-monolayer"));
+    }
+
+    #[test]
+    fn switches_remove_laws() {
+        let mut s = SceneFile::paper_monolayer();
+        s.forces.dlvo.enabled = false;
+        s.forces.capillary.lateral = false;
+        let l = laws(&s).unwrap();
+        assert!(l.pair.0.is_some() && l.pair.1.is_none() && l.wall.1.is_none());
+        assert!(l.vertical.is_some() && l.lateral.is_none());
+    }
+
+    #[test]
+    fn stop_rule_end_step() {
+        let r = StopRule { end_time: Some(1e-9), h_over_d: None };
+        assert_eq!(r.end_step(1e-11), Some(100));
+        assert!(r.reached(100.0 * 1e-11, 1e-11, 1.0));
+        assert!(!r.reached(98.0 * 1e-11, 1e-11, 1.0));
+    }
+}

@@ -143,14 +143,18 @@ fn bad_set_fails_naming_the_key() {
     assert!(!dir.join("summary.json").exists());
 }
 
-#[test]
-fn resume_continues_bit_identically() {
-    // A: straight through 2000 steps with a checkpoint every 1000.
-    let a = tmp("resume-a");
-    run_reduced(&a, &["--set", "run.t_end=0.02us", "--set", "output.checkpoint_every=1000"]);
-    // B: 1000 steps, then resumed to 2000.
-    let b = tmp("resume-b");
-    run_reduced(&b, &["--set", "run.t_end=0.01us"]);
+/// Runs A straight through 2000 steps (flags `a_extra`) and B to 1000 steps
+/// then `resume` to 2000; asserts checkpoints, trajectories and time series
+/// are byte-identical.
+fn check_resume(name: &str, a_extra: &[&str], b_extra: &[&str]) {
+    let a = tmp(&format!("{name}-a"));
+    let mut args = vec!["--set", "run.t_end=0.02us"];
+    args.extend_from_slice(a_extra);
+    run_reduced(&a, &args);
+    let b = tmp(&format!("{name}-b"));
+    let mut args = vec!["--set", "run.t_end=0.01us"];
+    args.extend_from_slice(b_extra);
+    run_reduced(&b, &args);
     ok(&["resume", b.to_str().unwrap(), "-q", "--set", "run.t_end=0.02us"]);
     let ca = FilmCheckpoint::read(a.join("checkpoint.bin")).unwrap();
     let cb = FilmCheckpoint::read(b.join("checkpoint.bin")).unwrap();
@@ -160,11 +164,28 @@ fn resume_continues_bit_identically() {
         c.particles.pos().iter().chain(c.particles.vel()).flat_map(|v| [v.x, v.y, v.z]).map(f64::to_bits).collect()
     };
     assert_eq!(bits(&ca), bits(&cb), "positions and velocities differ after resume");
-    assert_eq!(std::fs::read(a.join("checkpoint.bin")).unwrap(), std::fs::read(b.join("checkpoint.bin")).unwrap());
-    assert_eq!(std::fs::read(a.join("trajectory.xyz")).unwrap(), std::fs::read(b.join("trajectory.xyz")).unwrap());
-    assert_eq!(std::fs::read(a.join("timeseries.csv")).unwrap(), std::fs::read(b.join("timeseries.csv")).unwrap());
+    for f in ["checkpoint.bin", "trajectory.xyz", "timeseries.csv"] {
+        assert_eq!(std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap(), "{f} differs");
+    }
     std::fs::remove_dir_all(&a).unwrap();
     std::fs::remove_dir_all(&b).unwrap();
+}
+
+#[test]
+fn resume_continues_bit_identically() {
+    // Exact lateral screening (the default): no checkpoint needed in A.
+    check_resume("resume-exact", &[], &[]);
+}
+
+#[test]
+fn resume_continues_bit_identically_with_lateral_reuse() {
+    // With visibility-list reuse A must have written (and continued from) a
+    // checkpoint at step 1000 too; resume reads the option from B's folder.
+    check_resume(
+        "resume-reuse",
+        &["--set", "output.checkpoint_every=1000", "--lateral-reuse", "0.02"],
+        &["--lateral-reuse", "0.02"],
+    );
 }
 
 #[test]

@@ -132,6 +132,19 @@ pub fn recommended_bilayer() -> SceneFile {
     recommended(SceneFile::paper_bilayer(), "recommended-bilayer", "paper bilayer (coverage 2.0)")
 }
 
+/// Choices for building a scene that the scene-file schema does not hold
+/// (yet); the default is the exact, schema-only build.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BuildOptions {
+    /// Visibility-list rebuild threshold δ_β / r of the lateral capillary
+    /// force [-], ≥ 0 ([`LateralCapillary::with_rebuild_threshold`]): 0 (the
+    /// default) searches the screening afresh at every step;
+    /// [`dryfilm_capillary::RECOMMENDED_REBUILD_THRESHOLD`] reuses it until
+    /// a protruding sphere has moved by that fraction of a radius (much
+    /// cheaper; an approximation of the screening, see docs/parts/capillary.md).
+    pub lateral_rebuild_threshold: f64,
+}
+
 /// The force laws of a scene file, each `None` when switched off.
 #[derive(Debug, Clone)]
 pub struct FilmLaws {
@@ -147,6 +160,11 @@ pub struct FilmLaws {
 
 /// The force laws of `scene` (validated), in SI.
 pub fn laws(scene: &SceneFile) -> Result<FilmLaws> {
+    laws_with(scene, &BuildOptions::default())
+}
+
+/// As [`laws`] with build options `opts`.
+pub fn laws_with(scene: &SceneFile, opts: &BuildOptions) -> Result<FilmLaws> {
     let f = &scene.forces;
     let sphere = scene.materials.sphere.to_material()?;
     let substrate = scene.materials.substrate.to_material()?;
@@ -210,7 +228,12 @@ pub fn laws(scene: &SceneFile) -> Result<FilmLaws> {
             sf::Screening::Symmetric => Screening::Symmetric,
             sf::Screening::OneSided => Screening::OneSided,
         };
-        Some(LateralCapillary::new(params).with_law(law)?.with_screening(screening))
+        Some(
+            LateralCapillary::new(params)
+                .with_law(law)?
+                .with_screening(screening)
+                .with_rebuild_threshold(opts.lateral_rebuild_threshold)?,
+        )
     } else {
         None
     };
@@ -291,9 +314,20 @@ pub fn build(scene: &SceneFile) -> Result<FilmSim> {
 /// As [`build`] with the given initial `particles` instead of the scene's
 /// (the scene is validated).
 pub fn build_with(scene: &SceneFile, particles: Particles) -> Result<FilmSim> {
+    build_with_options(scene, particles, &BuildOptions::default())
+}
+
+/// As [`build`] with build options `opts`.
+pub fn build_options(scene: &SceneFile, opts: &BuildOptions) -> Result<FilmSim> {
+    scene.validate()?;
+    build_with_options(scene, particles(scene)?, opts)
+}
+
+/// As [`build_with`] with build options `opts`.
+pub fn build_with_options(scene: &SceneFile, particles: Particles, opts: &BuildOptions) -> Result<FilmSim> {
     scene.validate()?;
     let domain = scene.domain()?;
-    let laws = laws(scene)?;
+    let laws = laws_with(scene, opts)?;
     let s = Scene::new(particles, domain)
         .pair(laws.pair)
         .wall(laws.wall)
@@ -327,8 +361,18 @@ pub fn build_with(scene: &SceneFile, particles: Particles) -> Result<FilmSim> {
 /// this function from the same checkpoint (the `dryfilm` command line
 /// reloads its own periodic checkpoints this way, so `dryfilm resume`
 /// reproduces the original run exactly).
+///
+/// With lateral visibility-list reuse ([`BuildOptions`]) the rebuilt
+/// simulation starts without a list, so an uninterrupted run makes
+/// different reuse decisions than a restarted one; continuing through this
+/// function at every checkpoint keeps them equal.
 pub fn restore(scene: &SceneFile, c: &FilmCheckpoint) -> Result<FilmSim> {
-    let mut sim = build_with(scene, c.particles.clone())?;
+    restore_options(scene, c, &BuildOptions::default())
+}
+
+/// As [`restore`] with build options `opts`.
+pub fn restore_options(scene: &SceneFile, c: &FilmCheckpoint, opts: &BuildOptions) -> Result<FilmSim> {
+    let mut sim = build_with_options(scene, c.particles.clone(), opts)?;
     sim.restore(c)?;
     Ok(sim)
 }
@@ -395,6 +439,15 @@ mod tests {
         let l = laws(&s).unwrap();
         assert!(l.pair.0.is_some() && l.pair.1.is_none() && l.wall.1.is_none());
         assert!(l.vertical.is_some() && l.lateral.is_none());
+    }
+
+    #[test]
+    fn build_options_reach_the_lateral_force() {
+        let s = SceneFile::paper_monolayer();
+        assert_eq!(laws(&s).unwrap().lateral.unwrap().rebuild_threshold(), 0.0);
+        let o = BuildOptions { lateral_rebuild_threshold: 0.02 };
+        assert_eq!(laws_with(&s, &o).unwrap().lateral.unwrap().rebuild_threshold(), 0.02);
+        assert!(laws_with(&s, &BuildOptions { lateral_rebuild_threshold: -1.0 }).is_err());
     }
 
     #[test]

@@ -8,7 +8,8 @@
 //!   substrate under a film of h = 0.625 d (Fig. 4's state: every sphere
 //!   protrudes), with each force switched off in turn (`Option` switches, so
 //!   the scene type and everything else stay the same); the differences are
-//!   each force's share of the step.
+//!   each force's share of the step; `all-beta-reuse-0.02r` reuses the
+//!   lateral force's visibility list until a sphere moved 0.02 r.
 //!
 //! `cargo bench --bench forces`; ns per particle-step = 1e9 / (elements/s).
 
@@ -62,7 +63,7 @@ type PaperSim = Simulation<
     ExplicitEuler,
 >;
 
-fn monolayer(dlvo: bool, vertical: bool, lateral: bool) -> PaperSim {
+fn monolayer(dlvo: bool, vertical: bool, lateral: bool, reuse: f64) -> PaperSim {
     // A random monolayer on the substrate: 2-D positions of the film packing, z = r.
     let (p0, d) = film(841, 1.0, 2);
     let mut p = Particles::with_capacity(p0.len());
@@ -82,7 +83,7 @@ fn monolayer(dlvo: bool, vertical: bool, lateral: bool) -> PaperSim {
         .pair((HertzMindlin::paper(), dlvo.then(paper_pair)))
         .wall((HertzMindlinWall::paper(), dlvo.then(paper_wall)))
         .body(vertical.then(VerticalCapillary::paper))
-        .force(lateral.then(LateralCapillary::paper))
+        .force(lateral.then(|| LateralCapillary::paper().with_rebuild_threshold(reuse).unwrap()))
         .interface(|_t: f64| 0.625 * nm(50.0))
         .integrator(ExplicitEuler::new(Langevin::paper()))
         .dt(ns(0.01))
@@ -93,14 +94,16 @@ fn monolayer(dlvo: bool, vertical: bool, lateral: bool) -> PaperSim {
 fn bench_capillary(c: &mut Criterion) {
     let mut g = c.benchmark_group("paper_monolayer_h0.625d");
     g.warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3)).sample_size(10);
-    for (name, dlvo, vertical, lateral) in [
-        ("all", true, true, true),
-        ("no-lateral", true, true, false),
-        ("no-vertical", true, false, true),
-        ("no-dlvo", false, true, true),
-        ("contact-only", false, false, false),
+    let reuse = dryfilm::capillary::RECOMMENDED_REBUILD_THRESHOLD;
+    for (name, dlvo, vertical, lateral, delta) in [
+        ("all", true, true, true, 0.0),
+        ("all-beta-reuse-0.02r", true, true, true, reuse),
+        ("no-lateral", true, true, false, 0.0),
+        ("no-vertical", true, false, true, 0.0),
+        ("no-dlvo", false, true, true, 0.0),
+        ("contact-only", false, false, false, 0.0),
     ] {
-        let mut sim = monolayer(dlvo, vertical, lateral);
+        let mut sim = monolayer(dlvo, vertical, lateral, delta);
         g.throughput(Throughput::Elements(sim.particles().len() as u64));
         g.bench_function(BenchmarkId::from_parameter(name), |b| b.iter(|| sim.step().unwrap()));
     }

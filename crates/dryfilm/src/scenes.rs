@@ -54,11 +54,17 @@ pub type FilmSim = Simulation<FilmPair, FilmWall, Option<VerticalCapillary>, Opt
 /// A checkpoint of a [`FilmSim`].
 pub type FilmCheckpoint = Checkpoint<<FilmPair as PairForce>::History, <FilmWall as WallForce>::History>;
 
-/// Time step of the `recommended-*` presets \[ns\]: BAOAB at half its
-/// contact stability limit (0.0433 ns for silica, e = 0.5; the advisor's
-/// 0.5 × contact-limit rule). Provisional until the accuracy study shows the
-/// largest dt that leaves the monolayer result unchanged within statistics.
-pub const RECOMMENDED_DT_NS: f64 = 0.02;
+/// Time step of the `recommended-*` presets \[ns\]: BAOAB at 0.01 ns.
+///
+/// Measured on whole drying runs of a reduced monolayer (0.4 µm box, 74
+/// spheres, the paper's areal density; 3 seeds; docs/parts/cli.md): at
+/// 0.03 ns BAOAB is unstable when the interface presses the spheres onto
+/// the substrate (h/d ≈ 1, all 3 seeds); at 0.02 ns every seed ends with
+/// fewer spheres on the substrate than at 0.01 ns (92.3 % vs 95.5 % mean)
+/// and the mean layer-1 IOF is lower (0.47 vs 0.66), so 0.02 ns changes
+/// the result. 0.01 ns is the largest step measured that does not; whether it
+/// is itself converged needs a 0.005 ns reference.
+pub const RECOMMENDED_DT_NS: f64 = 0.01;
 
 /// A named scene.
 #[derive(Debug, Clone, Copy)]
@@ -93,12 +99,12 @@ pub const PRESETS: [Preset; 4] = [
     },
     Preset {
         name: "recommended-monolayer",
-        description: "paper-monolayer physics + rotational drag, BAOAB at dt = 0.02 ns",
+        description: "paper-monolayer physics + rotational drag, BAOAB at dt = 0.01 ns",
         make: recommended_monolayer,
     },
     Preset {
         name: "recommended-bilayer",
-        description: "paper-bilayer physics + rotational drag, BAOAB at dt = 0.02 ns",
+        description: "paper-bilayer physics + rotational drag, BAOAB at dt = 0.01 ns",
         make: recommended_bilayer,
     },
 ];
@@ -363,9 +369,8 @@ pub fn build_with_options(scene: &SceneFile, particles: Particles, opts: &BuildO
 /// reproduces the original run exactly).
 ///
 /// With lateral visibility-list reuse ([`BuildOptions`]) the rebuilt
-/// simulation starts without a list, so an uninterrupted run makes
-/// different reuse decisions than a restarted one; continuing through this
-/// function at every checkpoint keeps them equal.
+/// simulation starts without a list; [`Simulation::checkpoint`] drops the
+/// list of the running simulation too, so both take the same decisions.
 pub fn restore(scene: &SceneFile, c: &FilmCheckpoint) -> Result<FilmSim> {
     restore_options(scene, c, &BuildOptions::default())
 }

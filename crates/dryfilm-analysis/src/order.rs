@@ -9,7 +9,7 @@ use dryfilm_core::{Error, Result};
 /// Default relative tolerance ε of the Voronoi IOF [-]: a cell is equilateral
 /// when every edge is within ε × (mean edge length of the cell) of that mean.
 ///
-/// Calibrated (docs/parts/analysis.md, `examples/iof_calibration.rs`, N = 10⁴,
+/// Calibrated (docs/analysis.md, `examples/iof_calibration.rs`, N = 10⁴,
 /// 4 seeds): IOF = 0.009 for uniformly random points and 0.989 for a
 /// triangular lattice with 3 % Gaussian positional noise (σ = 0.03 a per
 /// coordinate); 0.71 at 5 %, 0.11 at 10 %.

@@ -75,7 +75,7 @@
 //! momentum in symmetric mode. Reuse is an approximation of the
 //! screening, not of the pair law: measured force errors and the effect on
 //! aggregation kinetics are tabulated in the crate's documentation
-//! (docs/parts/capillary.md, "Visibility-list reuse").
+//! (docs/physics.md, "Visibility-list reuse").
 
 mod reuse;
 

@@ -60,7 +60,7 @@ pub fn mindlin_tangential_stiffness(g_eff: f64, r_eff: f64, overlap: f64) -> f64
 /// `v_impact` [m/s]: t_c = 2.868 (m*² / (R* E*² v))^{1/5}
 /// ([`HERTZ_CONTACT_TIME_FACTOR`]). The sign of `v_impact` is ignored;
 /// v = 0 gives +∞. With Voigt damping ([`damping_ratio`] β > 0) the contact
-/// is somewhat longer (see docs/parts/contact.md).
+/// is somewhat longer (see docs/physics.md).
 #[inline]
 pub fn hertz_contact_time(m_eff: f64, r_eff: f64, e_eff: f64, v_impact: f64) -> f64 {
     let v = v_impact.abs();

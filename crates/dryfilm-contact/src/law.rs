@@ -20,7 +20,7 @@ use dryfilm_core::{BodyOut, Material, PairForce, PairGeom, PairOut, Vec3, WallFo
 ///   contact is loaded at fixed ξ and falls while it is unloaded, the spring
 ///   does work ∫ ½ (dk_t/dt) |ξ|² dt that can be positive: an elastic
 ///   (e = 1) oblique impact with spin can leave with more kinetic energy than
-///   it came with (measured up to ~0.5 %, docs/parts/contact.md).
+///   it came with (measured up to ~0.5 %, docs/physics.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum TangentialModel {
     /// Stored spring energy kept when δ changes (history √k_t ξ).

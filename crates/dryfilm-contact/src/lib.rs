@@ -27,7 +27,7 @@
 //! ```
 //!
 //! Physics, validity range, edge behaviour, comparison with LAMMPS and the
-//! validation figures: `docs/parts/contact.md`.
+//! validation figures: `docs/physics.md` and `docs/validation.md`.
 #![warn(missing_docs)]
 
 pub mod error;

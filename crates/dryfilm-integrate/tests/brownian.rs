@@ -3,7 +3,7 @@
 //! (silica, r = 25 nm, water at 20 °C), against the exact stationary
 //! statistics of each discrete scheme.
 //!
-//! Expected values (derived in docs/parts/integrate.md, a = ξdt/m):
+//! Expected values (derived in docs/physics.md (integrators), a = ξdt/m):
 //!
 //! | scheme | ⟨v_x²⟩ m/kT | D ξ/kT |
 //! |---|---|---|

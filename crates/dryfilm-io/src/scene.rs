@@ -2,7 +2,7 @@
 //! quantity in its key name (`radius_nm`, `dt_ns`, `zeta_mV`…).
 //!
 //! The schema, with every key, its unit, default and valid range, and a
-//! complete example, is in `docs/parts/io.md`. In short:
+//! complete example, is in `docs/io.md`. In short:
 //!
 //! | section | what |
 //! |---|---|
@@ -663,7 +663,7 @@ impl SceneFile {
         let body = scientific_floats(&body);
         Ok(format!(
             "# dryfilm scene file (format_version {SCENE_FORMAT_VERSION}); the unit of each value is in its key name.\n\
-             # Schema: docs/parts/io.md.\n\n{body}"
+             # Schema: docs/io.md.\n\n{body}"
         ))
     }
 

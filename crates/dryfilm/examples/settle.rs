@@ -65,10 +65,12 @@ fn main() -> Result<()> {
         sim.stats().contacts,
         sim.stats().wall_contacts
     );
+    let t_kin = 2.0 * p.kinetic_energy_translational() / (3.0 * p.len() as f64 * dryfilm::units::BOLTZMANN);
+    println!("  largest overlap {:.2e} of a radius", sim.stats().max_overlap_ratio);
     println!(
-        "  largest overlap {:.2e} of a radius; solvent temperature {:.2} K",
-        sim.stats().max_overlap_ratio,
+        "  kinetic temperature {t_kin:.0} K vs solvent {:.2} K: resting spheres run cooler because the contacts'",
         solvent.temperature
     );
+    println!("  Voigt damping dissipates without a matching noise (as in the paper's model)");
     Ok(())
 }

@@ -54,17 +54,20 @@ pub type FilmSim = Simulation<FilmPair, FilmWall, Option<VerticalCapillary>, Opt
 /// A checkpoint of a [`FilmSim`].
 pub type FilmCheckpoint = Checkpoint<<FilmPair as PairForce>::History, <FilmWall as WallForce>::History>;
 
-/// Time step of the `recommended-*` presets \[ns\]: BAOAB at 0.01 ns.
+/// Time step of the `recommended-*` presets \[ns\]: BAOAB at 0.02 ns, the
+/// largest step measured that is stable and leaves the result unchanged
+/// within statistics.
 ///
 /// Measured on whole drying runs of a reduced monolayer (0.4 µm box, 74
-/// spheres, the paper's areal density; 3 seeds; docs/parts/cli.md): at
-/// 0.03 ns BAOAB is unstable when the interface presses the spheres onto
-/// the substrate (h/d ≈ 1, all 3 seeds); at 0.02 ns every seed ends with
-/// fewer spheres on the substrate than at 0.01 ns (92.3 % vs 95.5 % mean)
-/// and the mean layer-1 IOF is lower (0.47 vs 0.66), so 0.02 ns changes
-/// the result. 0.01 ns is the largest step measured that does not; whether it
-/// is itself converged needs a 0.005 ns reference.
-pub const RECOMMENDED_DT_NS: f64 = 0.01;
+/// spheres, the paper's areal density; docs/parts/cli.md): at 0.03 ns BAOAB
+/// is unstable when the interface presses the spheres onto the substrate
+/// (h/d ≈ 1, 3 of 3 seeds). 0.02 ns (3 seeds), 0.01 ns (3 seeds) and
+/// 0.005 ns (2 seeds) give final fractions on the substrate of 92–97 % and
+/// layer-1 IOFs of 0.35–0.78 with no trend in dt: the seed-to-seed spread
+/// (the final state depends chaotically on the trajectory) is larger than
+/// any dt effect. 0.02 ns is half BAOAB's contact stability limit
+/// (0.0433 ns). A finer verdict needs more seeds and the full box.
+pub const RECOMMENDED_DT_NS: f64 = 0.02;
 
 /// A named scene.
 #[derive(Debug, Clone, Copy)]
@@ -99,12 +102,12 @@ pub const PRESETS: [Preset; 4] = [
     },
     Preset {
         name: "recommended-monolayer",
-        description: "paper-monolayer physics + rotational drag, BAOAB at dt = 0.01 ns",
+        description: "paper-monolayer physics + rotational drag, BAOAB at dt = 0.02 ns",
         make: recommended_monolayer,
     },
     Preset {
         name: "recommended-bilayer",
-        description: "paper-bilayer physics + rotational drag, BAOAB at dt = 0.01 ns",
+        description: "paper-bilayer physics + rotational drag, BAOAB at dt = 0.02 ns",
         make: recommended_bilayer,
     },
 ];

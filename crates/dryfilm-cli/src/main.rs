@@ -1,6 +1,6 @@
 //! The `dryfilm` command line: run the paper's drying presets or any TOML
 //! scene, print presets, plot the forces of a scene (Fig. 4), analyse a
-//! trajectory frame, resume a run. See docs/parts/cli.md.
+//! trajectory frame, resume a run. See docs/cli.md.
 
 use clap::{Parser, Subcommand};
 use dryfilm::scenes::{BuildOptions, PRESETS};

@@ -29,7 +29,7 @@
 //!
 //! The paper's explicit Euler at dt = 0.01 ns is stable with the default
 //! material (silica, e = 0.5): its contact stability limit is 0.0124 ns
-//! (docs/parts/integrate.md §5), so the paper presets keep the paper's
+//! (docs/validation.md (integrators)), so the paper presets keep the paper's
 //! choice; the time-step advisor's accuracy warnings land in
 //! [`Simulation::warnings`].
 
@@ -59,7 +59,7 @@ pub type FilmCheckpoint = Checkpoint<<FilmPair as PairForce>::History, <FilmWall
 /// within statistics.
 ///
 /// Measured on whole drying runs of a reduced monolayer (0.4 µm box, 74
-/// spheres, the paper's areal density; docs/parts/cli.md): at 0.03 ns BAOAB
+/// spheres, the paper's areal density; docs/cli.md): at 0.03 ns BAOAB
 /// is unstable when the interface presses the spheres onto the substrate
 /// (h/d ≈ 1, 3 of 3 seeds). 0.02 ns (3 seeds), 0.01 ns (3 seeds) and
 /// 0.005 ns (2 seeds) give final fractions on the substrate of 92–97 % and
@@ -150,7 +150,7 @@ pub struct BuildOptions {
     /// default) searches the screening afresh at every step;
     /// [`dryfilm_capillary::RECOMMENDED_REBUILD_THRESHOLD`] reuses it until
     /// a protruding sphere has moved by that fraction of a radius (much
-    /// cheaper; an approximation of the screening, see docs/parts/capillary.md).
+    /// cheaper; an approximation of the screening, see docs/physics.md, "Visibility-list reuse").
     pub lateral_rebuild_threshold: f64,
 }
 

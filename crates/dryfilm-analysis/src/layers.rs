@@ -39,11 +39,11 @@ use glam::DVec2;
 /// Parameters of the layer rule (see the [module docs](self)).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LayerOptions {
-    /// Relative gap tolerance `tol` [-]: substrate contact when `z − r ≤ tol·r`,
+    /// Relative gap tolerance `tol` \[-\]: substrate contact when `z − r ≤ tol·r`,
     /// sphere contact when the surface gap is `≤ tol·(r_i + r_j)/2`. Default 0.2.
     pub contact_tol: f64,
     /// Minimum elevation of the bond from a supporting sphere to the sphere
-    /// it supports, above the horizontal [rad], in [0, π/2]. Default π/6 (30°).
+    /// it supports, above the horizontal \[rad\], in \[0, π/2\]. Default π/6 (30°).
     pub min_support_angle: f64,
 }
 
@@ -100,7 +100,7 @@ pub struct LayerAssignment {
 }
 
 impl LayerAssignment {
-    /// Number of layers [-].
+    /// Number of layers \[-\].
     pub fn n_layers(&self) -> usize {
         self.layers.len()
     }
@@ -110,7 +110,7 @@ impl LayerAssignment {
     }
 }
 
-/// Checks positions [m] and radii [m] for use by the analysis functions.
+/// Checks positions \[m\] and radii \[m\] for use by the analysis functions.
 pub(crate) fn check_spheres(positions: &[Vec3], radii: &[f64]) -> Result<()> {
     if positions.len() != radii.len() {
         return Err(Error::Inconsistent(format!(
@@ -130,7 +130,7 @@ pub(crate) fn check_spheres(positions: &[Vec3], radii: &[f64]) -> Result<()> {
     Ok(())
 }
 
-/// Assigns spheres at `positions` [m] with `radii` [m] in `domain` to layers
+/// Assigns spheres at `positions` \[m\] with `radii` \[m\] in `domain` to layers
 /// by the contact-support rule of the [module docs](self).
 ///
 /// x and y are taken modulo the box (minimum image); z is the height above

@@ -1,7 +1,7 @@
 //! # dryfilm-analysis
 //!
 //! Structure analysis of nanoparticle films: plain functions on sphere
-//! positions [m], radii [m] and a periodic box, usable without a simulation.
+//! positions \[m\], radii \[m\] and a periodic box, usable without a simulation.
 //!
 //! * [`assign_layers`]: spheres → layers on the substrate (contact-support
 //!   rule, robust to polydispersity) or "suspended".
@@ -45,7 +45,7 @@ pub mod rdf;
 pub mod report;
 pub mod voronoi;
 
-/// Two-vector of `f64` (glam's `DVec2`): x–y positions [m].
+/// Two-vector of `f64` (glam's `DVec2`): x–y positions \[m\].
 pub type Vec2 = glam::DVec2;
 
 pub use layers::{assign_layers, LayerAssignment, LayerOptions, Placement};

@@ -6,7 +6,7 @@ use crate::voronoi::{Cell, Tessellation};
 use dryfilm_core::error::check_non_negative;
 use dryfilm_core::{Error, Result};
 
-/// Default relative tolerance ε of the Voronoi IOF [-]: a cell is equilateral
+/// Default relative tolerance ε of the Voronoi IOF \[-\]: a cell is equilateral
 /// when every edge is within ε × (mean edge length of the cell) of that mean.
 ///
 /// Calibrated (docs/analysis.md, `examples/iof_calibration.rs`, N = 10⁴,
@@ -15,7 +15,7 @@ use dryfilm_core::{Error, Result};
 /// coordinate); 0.71 at 5 %, 0.11 at 10 %.
 pub const DEFAULT_IOF_EPS: f64 = 0.2;
 
-/// Default relative tolerance ε of the Delaunay IOF [-]: a triangle is
+/// Default relative tolerance ε of the Delaunay IOF \[-\]: a triangle is
 /// near-equilateral when every edge is within ε × (its mean edge) of the mean.
 ///
 /// Calibrated like [`DEFAULT_IOF_EPS`]: 0.032 for uniformly random points
@@ -38,7 +38,7 @@ pub fn is_equilateral(lengths: &[f64], eps: f64) -> bool {
     lengths.iter().all(|&l| (l - mean).abs() <= eps * mean)
 }
 
-/// Whether a Voronoi cell is an equilateral polygon within relative tolerance `eps` [-].
+/// Whether a Voronoi cell is an equilateral polygon within relative tolerance `eps` \[-\].
 pub fn cell_is_equilateral(cell: &Cell<'_>, eps: f64) -> bool {
     let n = cell.edges.len();
     if n < 3 {
@@ -52,7 +52,7 @@ fn check_eps(eps: f64) -> Result<f64> {
     check_non_negative("IOF tolerance eps [-]", eps)
 }
 
-/// Isotropic ordering factor (Voronoi reading) [-]: the fraction of Voronoi
+/// Isotropic ordering factor (Voronoi reading) \[-\]: the fraction of Voronoi
 /// cells that are equilateral polygons (every edge within `eps` × the cell's
 /// mean edge length of that mean). NaN for an empty tessellation.
 pub fn iof(t: &Tessellation, eps: f64) -> Result<f64> {
@@ -64,7 +64,7 @@ pub fn iof(t: &Tessellation, eps: f64) -> Result<f64> {
     Ok(k as f64 / t.len() as f64)
 }
 
-/// Isotropic ordering factor (Delaunay reading) [-]: the fraction of periodic
+/// Isotropic ordering factor (Delaunay reading) \[-\]: the fraction of periodic
 /// Delaunay triangles that are near-equilateral (every edge within `eps` ×
 /// the triangle's mean edge of that mean). NaN when there are no triangles.
 pub fn delaunay_iof(t: &Tessellation, eps: f64) -> Result<f64> {
@@ -91,7 +91,7 @@ impl Complex {
     pub fn norm(&self) -> f64 {
         self.re.hypot(self.im)
     }
-    /// Argument arg z [rad] in (−π, π].
+    /// Argument arg z \[rad\] in (−π, π].
     pub fn arg(&self) -> f64 {
         self.im.atan2(self.re)
     }
@@ -116,14 +116,14 @@ pub struct BondOrder {
     pub m: u32,
     /// Local ψ_m of each point (input order); 0 for a cell without edges.
     pub local: Vec<Complex>,
-    /// Global order |⟨ψ_m⟩| = |(1/N) Σ_i ψ_m,i| [-] (NaN when empty).
+    /// Global order |⟨ψ_m⟩| = |(1/N) Σ_i ψ_m,i| \[-\] (NaN when empty).
     pub global: f64,
-    /// Mean local order ⟨|ψ_m|⟩ = (1/N) Σ_i |ψ_m,i| [-] (NaN when empty).
+    /// Mean local order ⟨|ψ_m|⟩ = (1/N) Σ_i |ψ_m,i| \[-\] (NaN when empty).
     pub mean_abs: f64,
 }
 
 /// Bond-orientational order ψ_m,i = Σ_j w_ij exp(i m θ_ij) over the Voronoi
-/// neighbours j of i, θ_ij the angle of the bond i→j [rad] to the x axis,
+/// neighbours j of i, θ_ij the angle of the bond i→j \[rad\] to the x axis,
 /// weights per `weighting` (summing to 1). `m >= 1`.
 pub fn bond_order(t: &Tessellation, m: u32, weighting: Psi6Weighting) -> Result<BondOrder> {
     if m == 0 {
@@ -188,7 +188,7 @@ pub fn psi6(t: &Tessellation, weighting: Psi6Weighting) -> BondOrder {
 }
 
 /// Coordination histogram: element `n` is the number of cells with `n`
-/// Voronoi neighbours (edges) [-]. Its length is max n + 1 (empty when no cells).
+/// Voronoi neighbours (edges) \[-\]. Its length is max n + 1 (empty when no cells).
 pub fn coordination_histogram(t: &Tessellation) -> Vec<usize> {
     let mut h = Vec::new();
     for c in t.cells() {
@@ -201,7 +201,7 @@ pub fn coordination_histogram(t: &Tessellation) -> Vec<usize> {
     h
 }
 
-/// Mean number of Voronoi neighbours per cell [-] (exactly 6 for points in
+/// Mean number of Voronoi neighbours per cell \[-\] (exactly 6 for points in
 /// general position on the torus, by Euler's formula). NaN when empty.
 pub fn mean_coordination(t: &Tessellation) -> f64 {
     if t.is_empty() {
@@ -210,14 +210,14 @@ pub fn mean_coordination(t: &Tessellation) -> f64 {
     t.cells().map(|c| c.n_edges()).sum::<usize>() as f64 / t.len() as f64
 }
 
-/// Voronoi entropy S = −Σ_n P_n ln P_n [-], P_n the fraction of cells with n
+/// Voronoi entropy S = −Σ_n P_n ln P_n \[-\], P_n the fraction of cells with n
 /// edges (0 for a perfect lattice; ≈ 1.690 for a Poisson–Voronoi
 /// tessellation). NaN when empty.
 pub fn voronoi_entropy(t: &Tessellation) -> f64 {
     entropy_of_histogram(&coordination_histogram(t))
 }
 
-/// −Σ P_n ln P_n [-] of a histogram of counts (NaN when it holds no counts).
+/// −Σ P_n ln P_n \[-\] of a histogram of counts (NaN when it holds no counts).
 pub fn entropy_of_histogram(h: &[usize]) -> f64 {
     let total: usize = h.iter().sum();
     if total == 0 {

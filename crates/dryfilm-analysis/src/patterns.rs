@@ -8,15 +8,15 @@ use glam::DVec2;
 /// A point pattern in a periodic box.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Pattern {
-    /// Points in `[0, lx) × [0, ly)` [m].
+    /// Points in `[0, lx) × [0, ly)` \[m\].
     pub points: Vec<DVec2>,
-    /// Box length in x [m].
+    /// Box length in x \[m\].
     pub lx: f64,
-    /// Box length in y [m].
+    /// Box length in y \[m\].
     pub ly: f64,
 }
 
-/// A triangular (hexagonal close-packed 2-D) lattice of spacing `a` [m] with
+/// A triangular (hexagonal close-packed 2-D) lattice of spacing `a` \[m\] with
 /// `nx` points per row and `ny` rows (`ny` even, so the box
 /// `nx·a × ny·a·√3/2` is commensurate). Row j is shifted by a/2 when j is odd.
 pub fn triangular_lattice(nx: usize, ny: usize, a: f64) -> Result<Pattern> {
@@ -38,7 +38,7 @@ pub fn triangular_lattice(nx: usize, ny: usize, a: f64) -> Result<Pattern> {
     Ok(Pattern { points, lx: nx as f64 * a, ly: ny as f64 * h })
 }
 
-/// A square lattice of spacing `a` [m], `nx × ny` points in the box `nx·a × ny·a`.
+/// A square lattice of spacing `a` \[m\], `nx × ny` points in the box `nx·a × ny·a`.
 pub fn square_lattice(nx: usize, ny: usize, a: f64) -> Result<Pattern> {
     check_positive("lattice spacing a [m]", a)?;
     if nx == 0 || ny == 0 {

@@ -4,11 +4,11 @@ use dryfilm_core::error::check_positive;
 use dryfilm_core::{Domain, Error, Result, Vec3};
 
 /// Area of the hexagonal Voronoi cell of a sphere of unit radius in a
-/// close-packed monolayer: 2√3 [-] (times r² gives m²).
+/// close-packed monolayer: 2√3 \[-\] (times r² gives m²).
 pub const HEX_CELL_AREA_PER_R2: f64 = 2.0 * 1.732_050_807_568_877_2;
 
-/// Coverage ratio C = Σ_i 2√3 r_i² / A [-] (the paper's N·2√3 r²/(Lx Ly) for
-/// equal spheres): 1 for one close-packed monolayer. `radii` [m], `area` [m²].
+/// Coverage ratio C = Σ_i 2√3 r_i² / A \[-\] (the paper's N·2√3 r²/(Lx Ly) for
+/// equal spheres): 1 for one close-packed monolayer. `radii` \[m\], `area` \[m²\].
 pub fn coverage<I: IntoIterator<Item = f64>>(radii: I, area: f64) -> Result<f64> {
     check_positive("coverage area [m^2]", area)?;
     let mut s = 0.0;
@@ -22,20 +22,20 @@ pub fn coverage<I: IntoIterator<Item = f64>>(radii: I, area: f64) -> Result<f64>
 /// Number density of sphere centres versus height.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DensityProfile {
-    /// Bin centres z [m].
+    /// Bin centres z \[m\].
     pub z: Vec<f64>,
-    /// Number density n_k / (A · dz) [m⁻³].
+    /// Number density n_k / (A · dz) \[m⁻³\].
     pub density: Vec<f64>,
-    /// Centres per bin n_k [-].
+    /// Centres per bin n_k \[-\].
     pub counts: Vec<usize>,
-    /// Bin width dz [m].
+    /// Bin width dz \[m\].
     pub bin_width: f64,
-    /// Centres outside `[0, z_max)` (below the substrate or above `z_max`) [-].
+    /// Centres outside `[0, z_max)` (below the substrate or above `z_max`) \[-\].
     pub outside: usize,
 }
 
-/// Number-density profile ρ(z) of sphere centres [m⁻³] in bins of width
-/// `bin_width` [m] from z = 0 to `z_max` [m]: `ceil(z_max / bin_width)` bins,
+/// Number-density profile ρ(z) of sphere centres \[m⁻³\] in bins of width
+/// `bin_width` \[m\] from z = 0 to `z_max` \[m\]: `ceil(z_max / bin_width)` bins,
 /// the last one possibly narrower (each is normalised by its own width).
 pub fn density_profile(positions: &[Vec3], domain: &Domain, bin_width: f64, z_max: f64) -> Result<DensityProfile> {
     check_positive("density profile bin_width [m]", bin_width)?;

@@ -6,7 +6,7 @@ use dryfilm_core::error::check_positive;
 use dryfilm_core::{Error, Result};
 use glam::DVec2;
 
-/// Largest number of g(r) bins accepted [-].
+/// Largest number of g(r) bins accepted \[-\].
 pub const MAX_BINS: usize = 10_000_000;
 
 /// A 2-D radial distribution function.
@@ -18,23 +18,23 @@ pub const MAX_BINS: usize = 10_000_000;
 /// ⟨g⟩ = 1 exactly for uniform points (no 1/N bias), so g → 1 at large r.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rdf {
-    /// Bin centres [m].
+    /// Bin centres \[m\].
     pub r: Vec<f64>,
-    /// g(r) per bin [-] (0 where `ideal` is 0, i.e. fewer than two points).
+    /// g(r) per bin \[-\] (0 where `ideal` is 0, i.e. fewer than two points).
     pub g: Vec<f64>,
-    /// Ordered-pair counts per bin [-].
+    /// Ordered-pair counts per bin \[-\].
     pub counts: Vec<u64>,
-    /// Expected ordered-pair counts per bin for uniform points [-]
+    /// Expected ordered-pair counts per bin for uniform points \[-\]
     /// (`sqrt(ideal)` is the Poisson scale of the counts' noise).
     pub ideal: Vec<f64>,
-    /// Bin width dr [m].
+    /// Bin width dr \[m\].
     pub bin_width: f64,
-    /// Number of points N [-].
+    /// Number of points N \[-\].
     pub n: usize,
 }
 
-/// Radial distribution g(r) of 2-D `points` [m] in the periodic box `lx × ly`
-/// [m], for `r < r_max` [m] in `bins` equal bins. `r_max` must not exceed
+/// Radial distribution g(r) of 2-D `points` \[m\] in the periodic box `lx × ly`
+/// \[m\], for `r < r_max` \[m\] in `bins` equal bins. `r_max` must not exceed
 /// half the shorter box side (minimum image). O(N · ρ r_max²) with a cell list.
 pub fn radial_distribution(points: &[DVec2], lx: f64, ly: f64, r_max: f64, bins: usize) -> Result<Rdf> {
     check_positive("box length lx [m]", lx)?;

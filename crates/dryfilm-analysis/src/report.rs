@@ -15,9 +15,9 @@ use glam::DVec2;
 /// Binning of the per-layer g(r).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RdfOptions {
-    /// Largest separation [m]; at most half the shorter box side.
+    /// Largest separation \[m\]; at most half the shorter box side.
     pub r_max: f64,
-    /// Number of bins [-], >= 1.
+    /// Number of bins \[-\], >= 1.
     pub bins: usize,
 }
 
@@ -26,9 +26,9 @@ pub struct RdfOptions {
 pub struct AnalysisOptions {
     /// Layer rule parameters.
     pub layers: LayerOptions,
-    /// Relative edge tolerance ε of the Voronoi IOF [-] (default [`DEFAULT_IOF_EPS`]).
+    /// Relative edge tolerance ε of the Voronoi IOF \[-\] (default [`DEFAULT_IOF_EPS`]).
     pub iof_eps: f64,
-    /// Relative edge tolerance ε of the Delaunay IOF [-] (default [`DEFAULT_DELAUNAY_IOF_EPS`]).
+    /// Relative edge tolerance ε of the Delaunay IOF \[-\] (default [`DEFAULT_DELAUNAY_IOF_EPS`]).
     pub delaunay_iof_eps: f64,
     /// Bond weighting of ψ6 (default uniform).
     pub psi6_weighting: Psi6Weighting,
@@ -69,23 +69,23 @@ impl AnalysisOptions {
 pub struct LayerReport {
     /// Layer number (1 = on the substrate; 0 from [`analyze_layer`] on bare points).
     pub layer: usize,
-    /// Number of spheres [-].
+    /// Number of spheres \[-\].
     pub count: usize,
-    /// Coverage Σ 2√3 r_i² / A [-].
+    /// Coverage Σ 2√3 r_i² / A \[-\].
     pub coverage: f64,
-    /// Voronoi IOF: fraction of equilateral cells [-].
+    /// Voronoi IOF: fraction of equilateral cells \[-\].
     pub iof: f64,
-    /// Delaunay IOF: fraction of near-equilateral triangles [-].
+    /// Delaunay IOF: fraction of near-equilateral triangles \[-\].
     pub delaunay_iof: f64,
-    /// Global hexatic order |⟨ψ6⟩| [-].
+    /// Global hexatic order |⟨ψ6⟩| \[-\].
     pub psi6_global: f64,
-    /// Mean local hexatic order ⟨|ψ6|⟩ [-].
+    /// Mean local hexatic order ⟨|ψ6|⟩ \[-\].
     pub psi6_mean: f64,
-    /// Voronoi entropy −Σ P_n ln P_n [-].
+    /// Voronoi entropy −Σ P_n ln P_n \[-\].
     pub entropy: f64,
-    /// Mean number of Voronoi neighbours [-].
+    /// Mean number of Voronoi neighbours \[-\].
     pub mean_coordination: f64,
-    /// Coordination histogram: element n = number of cells with n neighbours [-].
+    /// Coordination histogram: element n = number of cells with n neighbours \[-\].
     pub coordination: Vec<usize>,
     /// 2-D g(r) of the layer, when requested.
     pub rdf: Option<Rdf>,
@@ -96,9 +96,9 @@ pub struct LayerReport {
 pub struct Report {
     /// Per-layer metrics, layer 1 first.
     pub layers: Vec<LayerReport>,
-    /// Number of suspended spheres (in no layer) [-].
+    /// Number of suspended spheres (in no layer) \[-\].
     pub suspended: usize,
-    /// Total number of spheres [-].
+    /// Total number of spheres \[-\].
     pub total: usize,
     /// The layer assignment behind the report.
     pub assignment: LayerAssignment,
@@ -109,14 +109,14 @@ impl Report {
     pub fn layer(&self, n: usize) -> Option<&LayerReport> {
         n.checked_sub(1).and_then(|k| self.layers.get(k))
     }
-    /// Fraction of spheres in layer 1 (on the substrate) [-] (NaN with no spheres).
+    /// Fraction of spheres in layer 1 (on the substrate) \[-\] (NaN with no spheres).
     pub fn fraction_on_substrate(&self) -> f64 {
         self.layer(1).map_or(0.0, |l| l.count as f64) / self.total as f64
     }
 }
 
-/// Metrics of one 2-D layer: `points` [m] (x–y centres) with `radii` [m] in
-/// the periodic box `lx × ly` [m]. Metrics of an empty layer are NaN.
+/// Metrics of one 2-D layer: `points` \[m\] (x–y centres) with `radii` \[m\] in
+/// the periodic box `lx × ly` \[m\]. Metrics of an empty layer are NaN.
 pub fn analyze_layer(points: &[DVec2], radii: &[f64], lx: f64, ly: f64, opts: &AnalysisOptions) -> Result<LayerReport> {
     opts.validate()?;
     if points.len() != radii.len() {
@@ -161,7 +161,7 @@ fn layer_report(
     })
 }
 
-/// Analyses a film: assigns `positions` [m] with `radii` [m] to layers
+/// Analyses a film: assigns `positions` \[m\] with `radii` \[m\] to layers
 /// ([`assign_layers`]) and computes every metric of each layer from the x–y
 /// centres of its members in the periodic base of `domain`.
 ///

@@ -41,7 +41,7 @@ use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation};
 
 /// Voronoi edges shorter than this fraction of the mean point spacing
 /// `sqrt(lx·ly/N)` are treated as degenerate (zero length, from co-circular
-/// points) and dropped from the cells [-].
+/// points) and dropped from the cells \[-\].
 pub const DEGENERATE_EDGE_REL: f64 = 1e-9;
 
 /// Upper bound on the number of periodic images (beyond the `N` originals)
@@ -84,9 +84,9 @@ pub struct CellEdge {
     /// very small point sets, where a point neighbours its own image).
     pub neighbour: usize,
     /// Vector from this cell's point to the neighbour's periodic image that
-    /// shares the edge [m] (the Delaunay bond).
+    /// shares the edge \[m\] (the Delaunay bond).
     pub offset: DVec2,
-    /// Length of the Voronoi edge [m].
+    /// Length of the Voronoi edge \[m\].
     pub length: f64,
 }
 
@@ -97,20 +97,20 @@ pub struct Triangle {
     /// Indices of the three points (counter-clockwise; may repeat for very
     /// small point sets).
     pub sites: [usize; 3],
-    /// Edge lengths [m]: `|p1 − p0|`, `|p2 − p1|`, `|p0 − p2|` (periodic images).
+    /// Edge lengths \[m\]: `|p1 − p0|`, `|p2 − p1|`, `|p0 − p2|` (periodic images).
     pub lengths: [f64; 3],
-    /// Area [m²].
+    /// Area \[m²\].
     pub area: f64,
 }
 
 /// A borrowed view of one Voronoi cell.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cell<'a> {
-    /// The cell's point, wrapped into the box [m].
+    /// The cell's point, wrapped into the box \[m\].
     pub site: DVec2,
-    /// Cell area [m²].
+    /// Cell area \[m²\].
     pub area: f64,
-    /// Cell vertices, counter-clockwise, as positions near `site` (not wrapped) [m].
+    /// Cell vertices, counter-clockwise, as positions near `site` (not wrapped) \[m\].
     /// `edges[k]` runs from `vertices[k]` to `vertices[(k + 1) % n]`.
     pub vertices: &'a [DVec2],
     /// Cell edges (degenerate zero-length edges removed), one per Voronoi neighbour.
@@ -118,15 +118,15 @@ pub struct Cell<'a> {
 }
 
 impl Cell<'_> {
-    /// Number of edges = number of Voronoi neighbours (the coordination number) [-].
+    /// Number of edges = number of Voronoi neighbours (the coordination number) \[-\].
     pub fn n_edges(&self) -> usize {
         self.edges.len()
     }
-    /// Perimeter [m].
+    /// Perimeter \[m\].
     pub fn perimeter(&self) -> f64 {
         self.edges.iter().map(|e| e.length).sum()
     }
-    /// Mean edge length [m] (0 for a cell without edges).
+    /// Mean edge length \[m\] (0 for a cell without edges).
     pub fn mean_edge_length(&self) -> f64 {
         if self.edges.is_empty() {
             0.0
@@ -156,12 +156,12 @@ pub struct Tessellation {
 }
 
 impl Tessellation {
-    /// Tessellates `points` [m] in the periodic box of a [`Domain`] (its x–y base).
+    /// Tessellates `points` \[m\] in the periodic box of a [`Domain`] (its x–y base).
     pub fn from_domain(points: &[DVec2], domain: &Domain) -> Result<Self> {
         Self::new(points, domain.lx(), domain.ly())
     }
 
-    /// Tessellates `points` [m] in the periodic rectangle `lx × ly` [m].
+    /// Tessellates `points` \[m\] in the periodic rectangle `lx × ly` \[m\].
     ///
     /// Points outside `[0, lx) × [0, ly)` are wrapped into it. Errors: a
     /// non-positive or non-finite box length, a non-finite coordinate, two
@@ -382,7 +382,7 @@ impl Tessellation {
         Ok(true)
     }
 
-    /// Number of points (= cells) [-].
+    /// Number of points (= cells) \[-\].
     pub fn len(&self) -> usize {
         self.sites.len()
     }
@@ -390,19 +390,19 @@ impl Tessellation {
     pub fn is_empty(&self) -> bool {
         self.sites.is_empty()
     }
-    /// Box length in x [m].
+    /// Box length in x \[m\].
     pub fn lx(&self) -> f64 {
         self.lx
     }
-    /// Box length in y [m].
+    /// Box length in y \[m\].
     pub fn ly(&self) -> f64 {
         self.ly
     }
-    /// Box area lx·ly [m²].
+    /// Box area lx·ly \[m²\].
     pub fn box_area(&self) -> f64 {
         self.lx * self.ly
     }
-    /// The points, wrapped into the box [m].
+    /// The points, wrapped into the box \[m\].
     pub fn sites(&self) -> &[DVec2] {
         &self.sites
     }
@@ -419,7 +419,7 @@ impl Tessellation {
     pub fn cells(&self) -> impl ExactSizeIterator<Item = Cell<'_>> + '_ {
         (0..self.len()).map(move |i| self.cell(i))
     }
-    /// Cell areas [m²], in input order.
+    /// Cell areas \[m²\], in input order.
     pub fn areas(&self) -> &[f64] {
         &self.areas
     }
@@ -434,11 +434,11 @@ impl Tessellation {
         &self.triangles
     }
     /// Number of Delaunay neighbours of point `i` (including degenerate
-    /// co-circular bonds, which [`Cell::n_edges`] drops) [-].
+    /// co-circular bonds, which [`Cell::n_edges`] drops) \[-\].
     pub fn delaunay_degree(&self, i: usize) -> usize {
         self.delaunay_degree[i] as usize
     }
-    /// The image margin [m] that the construction needed (diagnostic).
+    /// The image margin \[m\] that the construction needed (diagnostic).
     pub fn margin(&self) -> f64 {
         self.margin
     }

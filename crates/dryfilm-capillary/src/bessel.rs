@@ -21,15 +21,15 @@
 use dryfilm_core::units::EULER_GAMMA;
 use std::f64::consts::PI;
 
-/// Switch point between the series and the continued fraction [-].
+/// Switch point between the series and the continued fraction \[-\].
 const SWITCH: f64 = 2.0;
-/// Above this argument K₀ and K₁ underflow to 0 [-].
+/// Above this argument K₀ and K₁ underflow to 0 \[-\].
 const UNDERFLOW: f64 = 750.0;
 
-/// K₀(x) and K₁(x) together (one evaluation) [-].
+/// K₀(x) and K₁(x) together (one evaluation) \[-\].
 ///
-/// `x` is dimensionless (e.g. q·L with q the inverse capillary length [1/m]
-/// and L a distance [m]). Relative error < 5e-15 for `0 < x ≤ 700`.
+/// `x` is dimensionless (e.g. q·L with q the inverse capillary length \[1/m\]
+/// and L a distance \[m\]). Relative error < 5e-15 for `0 < x ≤ 700`.
 pub fn k0_k1(x: f64) -> (f64, f64) {
     if x.is_nan() || x < 0.0 {
         (f64::NAN, f64::NAN)
@@ -44,21 +44,21 @@ pub fn k0_k1(x: f64) -> (f64, f64) {
     }
 }
 
-/// Modified Bessel function of the second kind of order 0, K₀(x) [-].
+/// Modified Bessel function of the second kind of order 0, K₀(x) \[-\].
 ///
 /// See [`k0_k1`] for accuracy and edge values.
 pub fn k0(x: f64) -> f64 {
     k0_k1(x).0
 }
 
-/// Modified Bessel function of the second kind of order 1, K₁(x) [-].
+/// Modified Bessel function of the second kind of order 1, K₁(x) \[-\].
 ///
 /// See [`k0_k1`] for accuracy and edge values.
 pub fn k1(x: f64) -> f64 {
     k0_k1(x).1
 }
 
-/// Modified Bessel functions of the first kind I₀(x) and I₁(x) [-] by their
+/// Modified Bessel functions of the first kind I₀(x) and I₁(x) \[-\] by their
 /// ascending series (all terms positive, no cancellation). Accurate to a few
 /// ulps for `0 ≤ x ≤ 50`; used to check K₀, K₁ through the Wronskian
 /// I₀K₁ + I₁K₀ = 1/x. Negative or NaN `x` gives NaN.

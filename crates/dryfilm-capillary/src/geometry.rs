@@ -7,14 +7,14 @@
 //! * it **protrudes** when `|h − z| < r` (strict: a sphere whose top or
 //!   bottom just touches the plane does not);
 //! * the contact line sits at polar angle α from the sphere's **top**,
-//!   `cos α = (h − z)/r`, α ∈ [0, π] (α → 0: only the top pokes out of the
+//!   `cos α = (h − z)/r`, α ∈ \[0, π\] (α → 0: only the top pokes out of the
 //!   liquid; α → π: only the bottom is still wet);
 //! * contact radius `r_c = r sin α`;
 //! * meniscus slope at the contact line `ψ = α − θ` (θ the contact angle,
 //!   measured through the liquid); ψ > 0 means the meniscus climbs the
 //!   sphere (the sphere sticks out further than its floating equilibrium
 //!   α = θ), ψ < 0 that it is pulled down;
-//! * capillary charge `Q = r_c sin ψ` [m]; Q > 0 pulls the sphere down
+//! * capillary charge `Q = r_c sin ψ` \[m\]; Q > 0 pulls the sphere down
 //!   (F_z = −2πγQ), and two spheres with Q_i Q_j > 0 attract.
 //!
 //! The plain functions below implement the **flat-film closure** of the
@@ -31,15 +31,15 @@ use dryfilm_core::error::{check_positive, check_range};
 use dryfilm_core::{Error, Result};
 use std::f64::consts::{FRAC_PI_2, PI};
 
-/// Surface tension of water at 20 °C, 72.75 mN/m [N/m] (an assumption: the
+/// Surface tension of water at 20 °C, 72.75 mN/m \[N/m\] (an assumption: the
 /// paper does not state γ).
 pub const WATER_SURFACE_TENSION: f64 = 72.75e-3;
-/// The paper's contact angle on the spheres, 60° [rad].
+/// The paper's contact angle on the spheres, 60° \[rad\].
 pub const PAPER_CONTACT_ANGLE: f64 = PI / 3.0;
-/// Standard gravity g [m/s²].
+/// Standard gravity g \[m/s²\].
 pub const STANDARD_GRAVITY: f64 = 9.806_65;
 /// Density difference between water and air at 20 °C, 998.2 − 1.2 kg/m³
-/// [kg/m³].
+/// \[kg/m³\].
 pub const WATER_AIR_DENSITY_DIFFERENCE: f64 = 997.0;
 
 /// sin x, exact (0) at x = 0 and x = ±π, exact (±1) at x = ±π/2.
@@ -68,8 +68,8 @@ fn sin_cos_snapped(theta: f64) -> (f64, f64) {
     }
 }
 
-/// Whether a sphere of radius `r` [m] centred at height `z` [m] protrudes
-/// the interface at height `h` [m]: `|h − z| < r`.
+/// Whether a sphere of radius `r` \[m\] centred at height `z` \[m\] protrudes
+/// the interface at height `h` \[m\]: `|h − z| < r`.
 ///
 /// False for NaN inputs and non-positive radii; false for `h = +∞` (no
 /// interface).
@@ -79,7 +79,7 @@ pub fn protrudes(h: f64, z: f64, r: f64) -> bool {
 }
 
 /// cos α = (h − z)/r of the contact line's polar angle (from the top of
-/// the sphere) [-], clamped to [−1, 1] (1 for a submerged sphere, −1 for a
+/// the sphere) \[-\], clamped to \[−1, 1\] (1 for a submerged sphere, −1 for a
 /// sphere above the interface). NaN when an input is NaN.
 #[inline]
 pub fn cos_polar_angle(h: f64, z: f64, r: f64) -> f64 {
@@ -87,30 +87,30 @@ pub fn cos_polar_angle(h: f64, z: f64, r: f64) -> f64 {
 }
 
 /// Polar angle α of the contact line measured from the top of the sphere
-/// [rad], in [0, π]: `acos((h − z)/r)` with the argument clamped (0 for a
+/// \[rad\], in \[0, π\]: `acos((h − z)/r)` with the argument clamped (0 for a
 /// submerged sphere, π for one above the interface).
 #[inline]
 pub fn polar_angle(h: f64, z: f64, r: f64) -> f64 {
     cos_polar_angle(h, z, r).acos()
 }
 
-/// Contact radius r_c = r sin α [m] for a sphere of radius `r` [m] and
-/// contact-line polar angle `alpha` [rad] in [0, π]; exactly 0 at α = 0
+/// Contact radius r_c = r sin α \[m\] for a sphere of radius `r` \[m\] and
+/// contact-line polar angle `alpha` \[rad\] in \[0, π\]; exactly 0 at α = 0
 /// and α = π.
 #[inline]
 pub fn contact_radius(r: f64, alpha: f64) -> f64 {
     r * sin_snapped(alpha)
 }
 
-/// Meniscus slope angle at the contact line ψ = α − θ [rad] (`alpha`, the
+/// Meniscus slope angle at the contact line ψ = α − θ \[rad\] (`alpha`, the
 /// contact line's polar angle, and `theta`, the contact angle, in rad).
 #[inline]
 pub fn meniscus_slope(alpha: f64, theta: f64) -> f64 {
     alpha - theta
 }
 
-/// Capillary charge Q = r_c sin ψ = r sin α sin(α − θ) [m] for radius `r`
-/// [m], polar angle `alpha` and contact angle `theta` [rad]. Exactly 0 at
+/// Capillary charge Q = r_c sin ψ = r sin α sin(α − θ) \[m\] for radius `r`
+/// \[m\], polar angle `alpha` and contact angle `theta` \[rad\]. Exactly 0 at
 /// α = 0, α = π and α = θ.
 #[inline]
 pub fn capillary_charge(r: f64, alpha: f64, theta: f64) -> f64 {
@@ -121,9 +121,9 @@ pub fn capillary_charge(r: f64, alpha: f64, theta: f64) -> f64 {
     r * s * sin_snapped(meniscus_slope(alpha, theta))
 }
 
-/// Flat-film capillary charge Q [m] of a sphere (radius `r`, centre height
-/// `z`, both [m]) at an interface of height `h` [m] and contact angle
-/// `theta` [rad]; 0 when the sphere does not protrude.
+/// Flat-film capillary charge Q \[m\] of a sphere (radius `r`, centre height
+/// `z`, both \[m\]) at an interface of height `h` \[m\] and contact angle
+/// `theta` \[rad\]; 0 when the sphere does not protrude.
 ///
 /// Trigonometry-free form: with c = cos α = (h − z)/r and s = √(1 − c²),
 /// Q = r s (s cos θ − c sin θ). For θ = 60° and a sphere on the substrate
@@ -143,9 +143,9 @@ fn flat_charge_c(c: f64, r: f64, st: f64, ct: f64) -> f64 {
     r * s * (s * ct - c * st)
 }
 
-/// Inverse capillary length q = √(Δρ g / γ) [1/m] from the surface tension
-/// `surface_tension` [N/m], the liquid–gas density difference
-/// `density_difference` [kg/m³] and gravity `gravity` [m/s²].
+/// Inverse capillary length q = √(Δρ g / γ) \[1/m\] from the surface tension
+/// `surface_tension` \[N/m\], the liquid–gas density difference
+/// `density_difference` \[kg/m³\] and gravity `gravity` \[m/s²\].
 ///
 /// Water–air at 20 °C: q ≈ 366 1/m (capillary length 2.7 mm).
 pub fn inverse_capillary_length(surface_tension: f64, density_difference: f64, gravity: f64) -> Result<f64> {
@@ -164,10 +164,10 @@ pub enum Closure {
     FlatFilm,
     /// Single-particle meniscus closure: the interface around the sphere is
     /// ζ(ρ) = Q K₀(qρ) above the far-field level, so the contact line sits
-    /// at h + Q K₀(q r_c) (≈ h + Q[ln(2/(q r_c)) − γ_E] for q r_c ≪ 1), and
+    /// at h + Q K₀(q r_c) (≈ h + Q\[ln(2/(q r_c)) − γ_E\] for q r_c ≪ 1), and
     /// α is solved for self-consistently.
     K0 {
-        /// Inverse capillary length q [1/m], > 0 (see
+        /// Inverse capillary length q \[1/m\], > 0 (see
         /// [`inverse_capillary_length`]).
         q: f64,
     },
@@ -176,17 +176,17 @@ pub enum Closure {
 /// The meniscus of one protruding sphere.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Meniscus {
-    /// cos α [-], α the polar angle of the contact line from the top.
+    /// cos α \[-\], α the polar angle of the contact line from the top.
     pub cos_alpha: f64,
-    /// Polar angle α of the contact line from the top [rad], in (0, π).
+    /// Polar angle α of the contact line from the top \[rad\], in (0, π).
     pub alpha: f64,
-    /// Contact radius r_c = r sin α [m].
+    /// Contact radius r_c = r sin α \[m\].
     pub contact_radius: f64,
-    /// Meniscus slope at the contact line ψ = α − θ [rad].
+    /// Meniscus slope at the contact line ψ = α − θ \[rad\].
     pub slope: f64,
-    /// Capillary charge Q = r_c sin ψ [m].
+    /// Capillary charge Q = r_c sin ψ \[m\].
     pub charge: f64,
-    /// Height of the contact line z + r cos α [m] (= h for the flat-film
+    /// Height of the contact line z + r cos α \[m\] (= h for the flat-film
     /// closure).
     pub contact_line_height: f64,
 }
@@ -210,8 +210,8 @@ impl Default for CapillaryParams {
 }
 
 impl CapillaryParams {
-    /// Surface tension `surface_tension` γ [N/m] (> 0, finite) and contact
-    /// angle `contact_angle` θ [rad] (in [0, π]); flat-film closure.
+    /// Surface tension `surface_tension` γ \[N/m\] (> 0, finite) and contact
+    /// angle `contact_angle` θ \[rad\] (in \[0, π\]); flat-film closure.
     pub fn new(surface_tension: f64, contact_angle: f64) -> Result<Self> {
         check_positive("surface tension [N/m]", surface_tension)?;
         check_range("contact angle [rad]", contact_angle, 0.0, PI, "in [0, pi] rad")?;
@@ -242,11 +242,11 @@ impl CapillaryParams {
         self.with_closure(Closure::K0 { q })
     }
 
-    /// Surface tension γ [N/m].
+    /// Surface tension γ \[N/m\].
     pub fn surface_tension(&self) -> f64 {
         self.gamma
     }
-    /// Contact angle θ [rad].
+    /// Contact angle θ \[rad\].
     pub fn contact_angle(&self) -> f64 {
         self.theta
     }
@@ -259,15 +259,15 @@ impl CapillaryParams {
         (self.sin_theta, self.cos_theta)
     }
 
-    /// Height of the centre of a floating sphere of radius `r` [m] at its
-    /// capture point under an interface at height `h` [m]: h − r cos θ [m]
+    /// Height of the centre of a floating sphere of radius `r` \[m\] at its
+    /// capture point under an interface at height `h` \[m\]: h − r cos θ \[m\]
     /// (α = θ, Q = 0; the same for both closures).
     pub fn capture_height(&self, h: f64, r: f64) -> f64 {
         h - r * self.cos_theta
     }
 
     /// Stiffness of the capillary spring at the capture point, k = −dF_z/dz
-    /// [N/m], for a sphere of radius `r` [m]: 2πγ for the flat-film
+    /// \[N/m\], for a sphere of radius `r` \[m\]: 2πγ for the flat-film
     /// closure (dQ/dz = 1 there), 2πγ / (1 + K₀(q r sin θ)) for the K₀
     /// closure (0 when θ = 0 or π).
     pub fn capture_stiffness(&self, r: f64) -> f64 {
@@ -278,8 +278,8 @@ impl CapillaryParams {
         }
     }
 
-    /// Capillary charge Q [m] of a sphere of radius `r` [m] centred at
-    /// height `z` [m] under an interface at height `h` [m] with this
+    /// Capillary charge Q \[m\] of a sphere of radius `r` \[m\] centred at
+    /// height `z` \[m\] under an interface at height `h` \[m\] with this
     /// closure; 0 when it does not protrude (and for NaN input).
     #[inline]
     pub fn charge(&self, h: f64, z: f64, r: f64) -> f64 {
@@ -292,8 +292,8 @@ impl CapillaryParams {
         }
     }
 
-    /// The meniscus of a sphere (radius `r`, centre height `z`, both [m])
-    /// under an interface at height `h` [m], or `None` when it does not
+    /// The meniscus of a sphere (radius `r`, centre height `z`, both \[m\])
+    /// under an interface at height `h` \[m\], or `None` when it does not
     /// protrude (or an input is NaN).
     pub fn meniscus(&self, h: f64, z: f64, r: f64) -> Option<Meniscus> {
         if !protrudes(h, z, r) {

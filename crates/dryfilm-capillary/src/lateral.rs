@@ -85,11 +85,11 @@ use dryfilm_core::error::check_positive;
 use dryfilm_core::{Error, Force, NeighbourQuery, PairForce, PairGeom, PairOut, Result, SystemView, Vec3};
 use std::f64::consts::PI;
 
-/// Relative tolerance under which two horizontal distances count as equal [-].
+/// Relative tolerance under which two horizontal distances count as equal \[-\].
 pub const DISTANCE_TIE_TOLERANCE: f64 = 1e-10;
-/// Gaps between covered bearing intervals narrower than this are closed [rad].
+/// Gaps between covered bearing intervals narrower than this are closed \[rad\].
 pub const ANGLE_TOLERANCE: f64 = 1e-12;
-/// Recommended visibility-list rebuild threshold δ_β / r [-], for
+/// Recommended visibility-list rebuild threshold δ_β / r \[-\], for
 /// [`LateralCapillary::with_rebuild_threshold`]: the β list is searched
 /// afresh once a protruding sphere has moved horizontally by more than this
 /// fraction of the smallest protruding radius since the last search.
@@ -107,13 +107,13 @@ pub enum LateralLaw {
     InverseDistance,
     /// g(L) = q K₁(qL) (Kralchevsky–Nagayama), for large L or thick films.
     BesselK1 {
-        /// Inverse capillary length q [1/m], > 0.
+        /// Inverse capillary length q \[1/m\], > 0.
         q: f64,
     },
 }
 
 impl LateralLaw {
-    /// The kernel g(L) [1/m] at horizontal distance `l` [m]; the force
+    /// The kernel g(L) \[1/m\] at horizontal distance `l` \[m\]; the force
     /// magnitude is 2πγ Q_i Q_j β g(L). No regularisation (g(0) = ∞).
     #[inline]
     pub fn kernel(&self, l: f64) -> f64 {
@@ -124,9 +124,9 @@ impl LateralLaw {
     }
 
     /// Dimensionless potential Φ(L) with U = 2πγ Q_i Q_j Φ (β = 1) and the
-    /// regularised force, zero at contact `lc = r_i + r_j` [m]: ln(L/lc)
+    /// regularised force, zero at contact `lc = r_i + r_j` \[m\]: ln(L/lc)
     /// (inverse distance) or K₀(q lc) − K₀(qL) (Bessel) for L ≥ lc, and
-    /// g(lc)(L² − lc²)/(2 lc) below. `l` [m].
+    /// g(lc)(L² − lc²)/(2 lc) below. `l` \[m\].
     pub fn potential(&self, l: f64, lc: f64) -> f64 {
         if l < lc {
             return self.kernel(lc) * (l * l - lc * lc) / (2.0 * lc);
@@ -190,11 +190,11 @@ pub struct LateralStats {
 pub struct Visible {
     /// Storage index of the visible sphere j.
     pub index: usize,
-    /// One-sided visible ratio β_ij as seen from i [-], in (0, 1].
+    /// One-sided visible ratio β_ij as seen from i \[-\], in (0, 1].
     pub beta: f64,
-    /// Horizontal distance L_ij [m].
+    /// Horizontal distance L_ij \[m\].
     pub distance: f64,
-    /// Minimum-image separation x_j − x_i [m] (as the query reported it).
+    /// Minimum-image separation x_j − x_i \[m\] (as the query reported it).
     pub separation: Vec3,
 }
 
@@ -210,12 +210,12 @@ pub struct ScreenedPair {
     pub i: usize,
     /// Storage index of sphere j.
     pub j: usize,
-    /// Ratio applied to i's force [-]: (β_ij + β_ji)/2 (symmetric
-    /// screening) or β_ij (one-sided), in [0, 1].
+    /// Ratio applied to i's force \[-\]: (β_ij + β_ji)/2 (symmetric
+    /// screening) or β_ij (one-sided), in \[0, 1\].
     pub beta_i: f64,
-    /// Ratio applied to j's force [-]: (β_ij + β_ji)/2 or β_ji, in [0, 1].
+    /// Ratio applied to j's force \[-\]: (β_ij + β_ji)/2 or β_ji, in \[0, 1\].
     pub beta_j: f64,
-    /// Horizontal separation x_j − x_i at the last search [m] (z = 0).
+    /// Horizontal separation x_j − x_i at the last search \[m\] (z = 0).
     pub separation: Vec3,
 }
 
@@ -340,7 +340,7 @@ impl LateralCapillary {
         self
     }
 
-    /// Sets the largest horizontal search radius [m] (> 0, finite); at
+    /// Sets the largest horizontal search radius \[m\] (> 0, finite); at
     /// evaluation it is capped at half the shorter box side.
     pub fn with_max_radius(mut self, radius: f64) -> Result<Self> {
         self.max_radius = Some(check_positive("maximum search radius [m]", radius)?);
@@ -348,7 +348,7 @@ impl LateralCapillary {
         Ok(self)
     }
 
-    /// Sets the visibility-list rebuild threshold `delta` = δ_β / r [-]
+    /// Sets the visibility-list rebuild threshold `delta` = δ_β / r \[-\]
     /// (≥ 0, finite; default 0 = no reuse; recommended
     /// [`RECOMMENDED_REBUILD_THRESHOLD`]).
     ///
@@ -390,7 +390,7 @@ impl LateralCapillary {
         Ok(self)
     }
 
-    /// The rebuild threshold δ_β / r [-] (0: no reuse).
+    /// The rebuild threshold δ_β / r \[-\] (0: no reuse).
     pub fn rebuild_threshold(&self) -> f64 {
         self.rebuild_threshold
     }
@@ -447,15 +447,15 @@ impl LateralCapillary {
         self.stats
     }
 
-    /// The search radius used in a box of sides `lx`, `ly` [m]: the user's
-    /// value capped at min(lx, ly)/2, or min(lx, ly)/2 [m].
+    /// The search radius used in a box of sides `lx`, `ly` \[m\]: the user's
+    /// value capped at min(lx, ly)/2, or min(lx, ly)/2 \[m\].
     pub fn effective_max_radius(&self, lx: f64, ly: f64) -> f64 {
         let half = 0.5 * lx.min(ly);
         self.max_radius.map_or(half, |r| r.min(half))
     }
 
-    /// Unscreened (β = 1) force magnitude [N] between charges `qi`, `qj`
-    /// [m] of spheres of radii `ri`, `rj` [m] at horizontal distance `l` [m],
+    /// Unscreened (β = 1) force magnitude \[N\] between charges `qi`, `qj`
+    /// \[m\] of spheres of radii `ri`, `rj` \[m\] at horizontal distance `l` \[m\],
     /// regularised below contact; positive = attractive.
     pub fn pair_force(&self, qi: f64, qj: f64, l: f64, ri: f64, rj: f64) -> f64 {
         let lc = ri + rj;
@@ -463,7 +463,7 @@ impl LateralCapillary {
         2.0 * PI * self.params.surface_tension() * qi * qj * self.law.kernel(lh) * l.min(lh) / lh
     }
 
-    /// Unscreened (β = 1) pair potential [J], zero at contact (see
+    /// Unscreened (β = 1) pair potential \[J\], zero at contact (see
     /// [`LateralLaw::potential`]); `qi`, `qj`, `l`, `ri`, `rj` as in
     /// [`pair_force`](Self::pair_force).
     pub fn pair_energy(&self, qi: f64, qj: f64, l: f64, ri: f64, rj: f64) -> f64 {
@@ -550,7 +550,7 @@ fn tie(a: f64, b: f64) -> bool {
     b - a <= DISTANCE_TIE_TOLERANCE * b
 }
 
-/// The up to two pieces of `[phi − half, phi + half]` inside [−π, π].
+/// The up to two pieces of `[phi − half, phi + half]` inside \[−π, π\].
 #[inline]
 fn pieces(phi: f64, half: f64) -> ([(f64, f64); 2], usize) {
     let (a, b) = (phi - half, phi + half);
@@ -808,9 +808,9 @@ pub struct LateralPair {
 }
 
 impl LateralPair {
-    /// Surface tension from `params`, capillary charge `charge` [m]
+    /// Surface tension from `params`, capillary charge `charge` \[m\]
     /// (finite), distance law `law`, and the largest surface gap `range`
-    /// [m] (≥ 0, finite) at which the pair still interacts.
+    /// \[m\] (≥ 0, finite) at which the pair still interacts.
     pub fn new(params: &CapillaryParams, charge: f64, law: LateralLaw, range: f64) -> Result<Self> {
         if !charge.is_finite() {
             return Err(Error::invalid("capillary charge Q [m]", charge, "finite"));

@@ -5,7 +5,7 @@ use dryfilm_core::{Body, BodyForce, BodyOut, Environment, Vec3};
 use std::f64::consts::PI;
 
 /// Vertical capillary force on every protruding sphere,
-/// `F = (0, 0, −2πγQ)` [N], with Q the capillary charge of
+/// `F = (0, 0, −2πγQ)` \[N\], with Q the capillary charge of
 /// [`CapillaryParams::charge`] (flat-film or K₀ closure).
 ///
 /// * Q < 0 (α < θ: the sphere sits deeper than its floating position) lifts
@@ -42,8 +42,8 @@ impl VerticalCapillary {
     pub fn params(&self) -> &CapillaryParams {
         &self.params
     }
-    /// F_z = −2πγQ [N] for a sphere of radius `r` [m] at height `z` [m]
-    /// under an interface at height `h` [m].
+    /// F_z = −2πγQ \[N\] for a sphere of radius `r` \[m\] at height `z` \[m\]
+    /// under an interface at height `h` \[m\].
     #[inline]
     pub fn force_z(&self, h: f64, z: f64, r: f64) -> f64 {
         -2.0 * PI * self.params.surface_tension() * self.params.charge(h, z, r)

@@ -15,19 +15,19 @@ pub struct LayerJson {
     pub layer: usize,
     /// Spheres in the layer.
     pub count: usize,
-    /// Coverage Σ 2√3 r² / A [-].
+    /// Coverage Σ 2√3 r² / A \[-\].
     pub coverage: Option<f64>,
-    /// Voronoi index of order (fraction of equilateral hexagonal cells) [-].
+    /// Voronoi index of order (fraction of equilateral hexagonal cells) \[-\].
     pub iof: Option<f64>,
-    /// Global hexatic order |⟨ψ6⟩| [-].
+    /// Global hexatic order |⟨ψ6⟩| \[-\].
     pub psi6: Option<f64>,
-    /// Mean local hexatic order ⟨|ψ6|⟩ [-].
+    /// Mean local hexatic order ⟨|ψ6|⟩ \[-\].
     pub psi6_mean: Option<f64>,
-    /// Voronoi entropy −Σ P_n ln P_n [-].
+    /// Voronoi entropy −Σ P_n ln P_n \[-\].
     pub voronoi_entropy: Option<f64>,
-    /// Delaunay IOF [-].
+    /// Delaunay IOF \[-\].
     pub delaunay_iof: Option<f64>,
-    /// Mean number of Voronoi neighbours [-].
+    /// Mean number of Voronoi neighbours \[-\].
     pub mean_coordination: Option<f64>,
 }
 

@@ -39,7 +39,7 @@ pub fn gaps(diameter: f64) -> CliResult<Vec<f64>> {
 }
 
 /// Evaluates every switched-on force of `scene` at film thickness
-/// `h_over_d` [-] (> 0) for the gaps of [`gaps`].
+/// `h_over_d` \[-\] (> 0) for the gaps of [`gaps`].
 pub fn table(scene: &SceneFile, h_over_d: f64) -> CliResult<ForceTable> {
     if !(h_over_d.is_finite() && h_over_d > 0.0) {
         return Err(CliError::Other(format!("--h-over-d {h_over_d}: must be > 0 and finite")));

@@ -91,7 +91,7 @@ enum Command {
         /// Frame index (0-based; negative counts from the end; default the last).
         #[arg(long, allow_hyphen_values = true)]
         frame: Option<i64>,
-        /// Print {"layers": [...], "suspended": n} as JSON.
+        /// Print {"layers": \[...\], "suspended": n} as JSON.
         #[arg(long)]
         json: bool,
     },

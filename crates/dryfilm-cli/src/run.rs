@@ -49,11 +49,11 @@ pub struct RunSummaryJson {
     pub steps_this_run: u64,
     /// Simulated time at the end \[s\].
     pub time_s: f64,
-    /// Film thickness over sphere diameter at the end [-].
+    /// Film thickness over sphere diameter at the end \[-\].
     pub h_over_d: f64,
     /// Number of spheres.
     pub n_total: usize,
-    /// Fraction of spheres in layer 1 (on the substrate) [-].
+    /// Fraction of spheres in layer 1 (on the substrate) \[-\].
     pub fraction_on_substrate: f64,
     /// Per-layer metrics, layer 1 (on the substrate) first.
     pub layers: Vec<LayerJson>,
@@ -61,13 +61,13 @@ pub struct RunSummaryJson {
     pub suspended: usize,
     /// Wall-clock time of this invocation's stepping \[s\].
     pub wall_time_s: f64,
-    /// Particle-steps per wall second of this invocation [1/s].
+    /// Particle-steps per wall second of this invocation \[1/s\].
     pub particle_steps_per_s: f64,
     /// Worker threads used.
     pub threads: usize,
-    /// Lateral capillary visibility-list rebuild threshold δ_β / r [-] (0: exact search every step).
+    /// Lateral capillary visibility-list rebuild threshold δ_β / r \[-\] (0: exact search every step).
     pub lateral_rebuild_threshold: f64,
-    /// Largest overlap / radius at the end [-].
+    /// Largest overlap / radius at the end \[-\].
     pub max_overlap_ratio: f64,
     /// Time-step advisor warnings and anything else worth a look.
     pub warnings: Vec<String>,

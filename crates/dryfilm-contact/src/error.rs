@@ -6,28 +6,28 @@ use thiserror::Error;
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
 #[non_exhaustive]
 pub enum ContactError {
-    /// The coefficient of restitution e [-] must lie in (0, 1].
+    /// The coefficient of restitution e \[-\] must lie in (0, 1].
     #[error("coefficient of restitution e = {value} must be in (0, 1]")]
     Restitution {
-        /// The value given [-].
+        /// The value given \[-\].
         value: f64,
     },
-    /// The friction coefficient μ [-] must be finite and ≥ 0.
+    /// The friction coefficient μ \[-\] must be finite and ≥ 0.
     #[error("friction coefficient mu = {value} must be >= 0 and finite")]
     Friction {
-        /// The value given [-].
+        /// The value given \[-\].
         value: f64,
     },
-    /// The effective Young's modulus E* [Pa] must be finite and > 0.
+    /// The effective Young's modulus E* \[Pa\] must be finite and > 0.
     #[error("effective Young's modulus E* = {value} Pa must be > 0 and finite")]
     EffectiveModulus {
-        /// The value given [Pa].
+        /// The value given \[Pa\].
         value: f64,
     },
-    /// The effective shear modulus G* [Pa] must be finite and > 0.
+    /// The effective shear modulus G* \[Pa\] must be finite and > 0.
     #[error("effective shear modulus G* = {value} Pa must be > 0 and finite")]
     EffectiveShearModulus {
-        /// The value given [Pa].
+        /// The value given \[Pa\].
         value: f64,
     },
 }

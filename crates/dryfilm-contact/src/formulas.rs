@@ -1,9 +1,9 @@
 //! Closed forms of Hertz–Mindlin contact mechanics (free functions, for the
 //! time-step advisor and for tests).
 //!
-//! All inputs are SI: effective mass m* [kg], effective radius R* [m],
-//! effective Young's modulus E* [Pa], effective shear modulus G* [Pa],
-//! overlap δ [m], impact speed v [m/s]. The functions never panic: a
+//! All inputs are SI: effective mass m* \[kg\], effective radius R* \[m\],
+//! effective Young's modulus E* \[Pa\], effective shear modulus G* \[Pa\],
+//! overlap δ \[m\], impact speed v \[m/s\]. The functions never panic: a
 //! non-positive overlap gives zero force, energy and stiffness; an impact
 //! speed of 0 gives an infinite contact time and zero peak overlap; other
 //! out-of-domain inputs (negative moduli, NaN) propagate as NaN.
@@ -15,7 +15,7 @@ use std::f64::consts::PI;
 /// = 2.868 265 699 195 33… (the "2.868" of the literature).
 pub const HERTZ_CONTACT_TIME_FACTOR: f64 = 2.868_265_699_195_331_5;
 
-/// Hertz normal elastic force (4/3) E* √R* δ^{3/2} [N] (0 for δ ≤ 0).
+/// Hertz normal elastic force (4/3) E* √R* δ^{3/2} \[N\] (0 for δ ≤ 0).
 #[inline]
 pub fn hertz_force(e_eff: f64, r_eff: f64, overlap: f64) -> f64 {
     if overlap > 0.0 {
@@ -25,7 +25,7 @@ pub fn hertz_force(e_eff: f64, r_eff: f64, overlap: f64) -> f64 {
     }
 }
 
-/// Hertz elastic energy (8/15) E* √R* δ^{5/2} [J] (0 for δ ≤ 0); its
+/// Hertz elastic energy (8/15) E* √R* δ^{5/2} \[J\] (0 for δ ≤ 0); its
 /// derivative with respect to δ is [`hertz_force`].
 #[inline]
 pub fn hertz_energy(e_eff: f64, r_eff: f64, overlap: f64) -> f64 {
@@ -36,7 +36,7 @@ pub fn hertz_energy(e_eff: f64, r_eff: f64, overlap: f64) -> f64 {
     }
 }
 
-/// Normal contact stiffness S_n = dF/dδ = 2 E* √(R* δ) [N/m] (0 for δ ≤ 0).
+/// Normal contact stiffness S_n = dF/dδ = 2 E* √(R* δ) \[N/m\] (0 for δ ≤ 0).
 #[inline]
 pub fn hertz_normal_stiffness(e_eff: f64, r_eff: f64, overlap: f64) -> f64 {
     if overlap > 0.0 {
@@ -46,7 +46,7 @@ pub fn hertz_normal_stiffness(e_eff: f64, r_eff: f64, overlap: f64) -> f64 {
     }
 }
 
-/// Mindlin no-slip tangential stiffness k_t = 8 G* √(R* δ) [N/m] (0 for δ ≤ 0).
+/// Mindlin no-slip tangential stiffness k_t = 8 G* √(R* δ) \[N/m\] (0 for δ ≤ 0).
 #[inline]
 pub fn mindlin_tangential_stiffness(g_eff: f64, r_eff: f64, overlap: f64) -> f64 {
     if overlap > 0.0 {
@@ -56,8 +56,8 @@ pub fn mindlin_tangential_stiffness(g_eff: f64, r_eff: f64, overlap: f64) -> f64
     }
 }
 
-/// Elastic Hertz contact time [s] of a normal impact at relative speed
-/// `v_impact` [m/s]: t_c = 2.868 (m*² / (R* E*² v))^{1/5}
+/// Elastic Hertz contact time \[s\] of a normal impact at relative speed
+/// `v_impact` \[m/s\]: t_c = 2.868 (m*² / (R* E*² v))^{1/5}
 /// ([`HERTZ_CONTACT_TIME_FACTOR`]). The sign of `v_impact` is ignored;
 /// v = 0 gives +∞. With Voigt damping ([`damping_ratio`] β > 0) the contact
 /// is somewhat longer (see docs/physics.md).
@@ -67,14 +67,14 @@ pub fn hertz_contact_time(m_eff: f64, r_eff: f64, e_eff: f64, v_impact: f64) -> 
     HERTZ_CONTACT_TIME_FACTOR * (m_eff * m_eff / (r_eff * e_eff * e_eff * v)).powf(0.2)
 }
 
-/// Peak overlap [m] of an elastic Hertz impact at relative speed `v_impact`
-/// [m/s]: δ_max = (15 m* v² / (16 E* √R*))^{2/5} (sign of v ignored).
+/// Peak overlap \[m\] of an elastic Hertz impact at relative speed `v_impact`
+/// \[m/s\]: δ_max = (15 m* v² / (16 E* √R*))^{2/5} (sign of v ignored).
 #[inline]
 pub fn hertz_peak_overlap(m_eff: f64, r_eff: f64, e_eff: f64, v_impact: f64) -> f64 {
     (15.0 * m_eff * v_impact * v_impact / (16.0 * e_eff * r_eff.sqrt())).powf(0.4)
 }
 
-/// Damping ratio β = −ln e / √(ln²e + π²) [-] of a coefficient of
+/// Damping ratio β = −ln e / √(ln²e + π²) \[-\] of a coefficient of
 /// restitution e ∈ (0, 1] (β = 0 for e = 1; NaN outside the domain).
 #[inline]
 pub fn damping_ratio(restitution: f64) -> f64 {
@@ -85,10 +85,10 @@ pub fn damping_ratio(restitution: f64) -> f64 {
     -l / (l * l + PI * PI).sqrt()
 }
 
-/// 2√(5/6): prefactor of the Voigt damping coefficients [-].
+/// 2√(5/6): prefactor of the Voigt damping coefficients \[-\].
 pub const DAMPING_PREFACTOR: f64 = 1.825_741_858_350_553_8;
 
-/// Normal damping coefficient η_n = 2√(5/6) β √(S_n m*) [kg/s], S_n the
+/// Normal damping coefficient η_n = 2√(5/6) β √(S_n m*) \[kg/s\], S_n the
 /// normal stiffness at overlap δ (0 for δ ≤ 0).
 #[inline]
 pub fn normal_damping(beta: f64, e_eff: f64, r_eff: f64, m_eff: f64, overlap: f64) -> f64 {

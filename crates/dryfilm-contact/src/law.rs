@@ -11,11 +11,11 @@ use dryfilm_core::{BodyOut, Material, PairForce, PairGeom, PairOut, Vec3, WallFo
 /// * [`EnergyConserving`](Self::EnergyConserving) (default): the stored
 ///   elastic energy ½ k_t |ξ|² is unchanged by normal motion, i.e. the
 ///   displacement is rescaled by √(k_t,old / k_t,new) when δ changes. The
-///   history holds h = √k_t ξ [√(N m)]; it grows by √k_t u_t dt and the force
+///   history holds h = √k_t ξ \[√(N m)\]; it grows by √k_t u_t dt and the force
 ///   is F_t = −√k_t h − η_t u_t (= −k_t ξ − η_t u_t). No energy is created
 ///   by loading or unloading a tangentially strained contact.
 /// * [`Displacement`](Self::Displacement): DESIGN §4 literally, as LAMMPS
-///   `tangential mindlin`: the history is the displacement ξ [m], which grows
+///   `tangential mindlin`: the history is the displacement ξ \[m\], which grows
 ///   by u_t dt only, and F_t = −k_t ξ − η_t u_t. Because k_t rises while the
 ///   contact is loaded at fixed ξ and falls while it is unloaded, the spring
 ///   does work ∫ ½ (dk_t/dt) |ξ|² dt that can be positive: an elastic
@@ -33,30 +33,30 @@ pub enum TangentialModel {
 /// One contact as the kernel sees it.
 #[derive(Debug, Clone, Copy)]
 struct Contact {
-    /// R* [m].
+    /// R* \[m\].
     r_eff: f64,
-    /// m* [kg].
+    /// m* \[kg\].
     m_eff: f64,
-    /// Overlap δ > 0 [m].
+    /// Overlap δ > 0 \[m\].
     delta: f64,
     /// Unit normal from i towards the other body.
     n: Vec3,
-    /// Velocity of i's contact point relative to the other body's [m/s].
+    /// Velocity of i's contact point relative to the other body's \[m/s\].
     u: Vec3,
 }
 
 /// Material and friction parameters shared by the two laws.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Params {
-    /// E* [Pa].
+    /// E* \[Pa\].
     e_eff: f64,
-    /// G* [Pa].
+    /// G* \[Pa\].
     g_eff: f64,
-    /// e [-].
+    /// e \[-\].
     restitution: f64,
-    /// β [-].
+    /// β \[-\].
     beta: f64,
-    /// μ [-].
+    /// μ \[-\].
     friction: f64,
     /// Clamp the total normal force at zero.
     no_attraction: bool,
@@ -90,8 +90,8 @@ impl Params {
     }
 
     /// Force on body i of the contact `c`. Advances the spring `xi` by `dt`
-    /// [s] (untouched at dt = 0). Returns the total force on i [N] and its
-    /// tangential part [N].
+    /// \[s\] (untouched at dt = 0). Returns the total force on i \[N\] and its
+    /// tangential part \[N\].
     #[inline]
     fn force(&self, c: &Contact, xi: &mut Vec3, dt: f64) -> (Vec3, Vec3) {
         let Contact { r_eff, m_eff, delta, n, u } = *c;
@@ -158,7 +158,7 @@ impl Params {
 ///   unless [`with_no_attraction(false)`](Self::with_no_attraction);
 /// * tangential force on i: F_t = −k_t ξ − η_t u_t, k_t = 8 G* a,
 ///   η_t = 2√(5/6) β √(k_t m*), where u_t is the tangential velocity of i's
-///   contact point relative to j's and ξ [m] accumulates u_t dt; the spring
+///   contact point relative to j's and ξ \[m\] accumulates u_t dt; the spring
 ///   is rotated into the current tangent plane each step with its magnitude
 ///   kept; |F_t| ≤ μ|F_n| (μ times the magnitude of the total normal force),
 ///   and on slip the spring is reset to the Coulomb limit,
@@ -190,12 +190,12 @@ pub struct HertzMindlin {
 }
 
 impl HertzMindlin {
-    /// Friction coefficient between the paper's spheres [-].
+    /// Friction coefficient between the paper's spheres \[-\].
     pub const PAPER_FRICTION: f64 = 0.2;
-    /// Default (dry) coefficient of restitution [-] (an assumption; the paper gives none).
+    /// Default (dry) coefficient of restitution \[-\] (an assumption; the paper gives none).
     pub const PAPER_RESTITUTION: f64 = 0.5;
 
-    /// A law from effective moduli E* [Pa] and G* [Pa], coefficient of
+    /// A law from effective moduli E* \[Pa\] and G* \[Pa\], coefficient of
     /// restitution e ∈ (0, 1] and friction coefficient μ ≥ 0.
     pub fn new(e_eff: f64, g_eff: f64, restitution: f64, friction: f64) -> Result<Self, ContactError> {
         Ok(Self { p: Params::new(e_eff, g_eff, restitution, friction)? })
@@ -246,40 +246,40 @@ impl HertzMindlin {
     pub fn no_attraction(&self) -> bool {
         self.p.no_attraction
     }
-    /// Effective Young's modulus E* [Pa].
+    /// Effective Young's modulus E* \[Pa\].
     pub fn effective_modulus(&self) -> f64 {
         self.p.e_eff
     }
-    /// Effective shear modulus G* [Pa].
+    /// Effective shear modulus G* \[Pa\].
     pub fn effective_shear_modulus(&self) -> f64 {
         self.p.g_eff
     }
-    /// Coefficient of restitution e [-].
+    /// Coefficient of restitution e \[-\].
     pub fn restitution(&self) -> f64 {
         self.p.restitution
     }
-    /// Damping ratio β = −ln e/√(ln²e + π²) [-].
+    /// Damping ratio β = −ln e/√(ln²e + π²) \[-\].
     pub fn damping_ratio(&self) -> f64 {
         self.p.beta
     }
-    /// Friction coefficient μ [-].
+    /// Friction coefficient μ \[-\].
     pub fn friction(&self) -> f64 {
         self.p.friction
     }
-    /// Elastic contact time [s] at impact speed `v` [m/s] for effective mass
-    /// [kg] and radius [m] (see [`formulas::hertz_contact_time`]).
+    /// Elastic contact time \[s\] at impact speed `v` \[m/s\] for effective mass
+    /// \[kg\] and radius \[m\] (see [`formulas::hertz_contact_time`]).
     pub fn contact_time(&self, m_eff: f64, r_eff: f64, v: f64) -> f64 {
         formulas::hertz_contact_time(m_eff, r_eff, self.p.e_eff, v)
     }
-    /// Elastic peak overlap [m] at impact speed `v` [m/s] (see [`formulas::hertz_peak_overlap`]).
+    /// Elastic peak overlap \[m\] at impact speed `v` \[m/s\] (see [`formulas::hertz_peak_overlap`]).
     pub fn peak_overlap(&self, m_eff: f64, r_eff: f64, v: f64) -> f64 {
         formulas::hertz_peak_overlap(m_eff, r_eff, self.p.e_eff, v)
     }
-    /// Normal stiffness S_n = 2 E* √(R* δ) [N/m] at overlap δ [m].
+    /// Normal stiffness S_n = 2 E* √(R* δ) \[N/m\] at overlap δ \[m\].
     pub fn normal_stiffness(&self, r_eff: f64, overlap: f64) -> f64 {
         formulas::hertz_normal_stiffness(self.p.e_eff, r_eff, overlap)
     }
-    /// Tangential stiffness k_t = 8 G* √(R* δ) [N/m] at overlap δ [m].
+    /// Tangential stiffness k_t = 8 G* √(R* δ) \[N/m\] at overlap δ \[m\].
     pub fn tangential_stiffness(&self, r_eff: f64, overlap: f64) -> f64 {
         formulas::mindlin_tangential_stiffness(self.p.g_eff, r_eff, overlap)
     }
@@ -293,7 +293,7 @@ impl Default for HertzMindlin {
 }
 
 impl PairForce for HertzMindlin {
-    /// Tangential spring of i relative to j: √k_t ξ [√(N m)] by default, ξ [m]
+    /// Tangential spring of i relative to j: √k_t ξ \[√(N m)\] by default, ξ \[m\]
     /// with [`TangentialModel::Displacement`].
     type History = Vec3;
 
@@ -340,12 +340,12 @@ pub struct HertzMindlinWall {
 }
 
 impl HertzMindlinWall {
-    /// Friction coefficient between the paper's spheres and substrate [-].
+    /// Friction coefficient between the paper's spheres and substrate \[-\].
     pub const PAPER_FRICTION: f64 = 0.02;
-    /// Default (dry) coefficient of restitution [-] (an assumption).
+    /// Default (dry) coefficient of restitution \[-\] (an assumption).
     pub const PAPER_RESTITUTION: f64 = 0.5;
 
-    /// A law from effective moduli E* [Pa] and G* [Pa] of the sphere–substrate
+    /// A law from effective moduli E* \[Pa\] and G* \[Pa\] of the sphere–substrate
     /// pair, coefficient of restitution e ∈ (0, 1] and friction μ ≥ 0.
     pub fn new(e_eff: f64, g_eff: f64, restitution: f64, friction: f64) -> Result<Self, ContactError> {
         Ok(Self { p: Params::new(e_eff, g_eff, restitution, friction)? })
@@ -397,40 +397,40 @@ impl HertzMindlinWall {
     pub fn no_attraction(&self) -> bool {
         self.p.no_attraction
     }
-    /// Effective Young's modulus E* [Pa].
+    /// Effective Young's modulus E* \[Pa\].
     pub fn effective_modulus(&self) -> f64 {
         self.p.e_eff
     }
-    /// Effective shear modulus G* [Pa].
+    /// Effective shear modulus G* \[Pa\].
     pub fn effective_shear_modulus(&self) -> f64 {
         self.p.g_eff
     }
-    /// Coefficient of restitution e [-].
+    /// Coefficient of restitution e \[-\].
     pub fn restitution(&self) -> f64 {
         self.p.restitution
     }
-    /// Damping ratio β [-].
+    /// Damping ratio β \[-\].
     pub fn damping_ratio(&self) -> f64 {
         self.p.beta
     }
-    /// Friction coefficient μ [-].
+    /// Friction coefficient μ \[-\].
     pub fn friction(&self) -> f64 {
         self.p.friction
     }
-    /// Elastic contact time [s] of a sphere of mass `m` [kg] and radius `r`
-    /// [m] hitting the substrate at speed `v` [m/s].
+    /// Elastic contact time \[s\] of a sphere of mass `m` \[kg\] and radius `r`
+    /// \[m\] hitting the substrate at speed `v` \[m/s\].
     pub fn contact_time(&self, m: f64, r: f64, v: f64) -> f64 {
         formulas::hertz_contact_time(m, r, self.p.e_eff, v)
     }
-    /// Elastic peak overlap [m] of that impact.
+    /// Elastic peak overlap \[m\] of that impact.
     pub fn peak_overlap(&self, m: f64, r: f64, v: f64) -> f64 {
         formulas::hertz_peak_overlap(m, r, self.p.e_eff, v)
     }
-    /// Normal stiffness 2 E* √(r δ) [N/m] at overlap δ [m].
+    /// Normal stiffness 2 E* √(r δ) \[N/m\] at overlap δ \[m\].
     pub fn normal_stiffness(&self, r: f64, overlap: f64) -> f64 {
         formulas::hertz_normal_stiffness(self.p.e_eff, r, overlap)
     }
-    /// Tangential stiffness 8 G* √(r δ) [N/m] at overlap δ [m].
+    /// Tangential stiffness 8 G* √(r δ) \[N/m\] at overlap δ \[m\].
     pub fn tangential_stiffness(&self, r: f64, overlap: f64) -> f64 {
         formulas::mindlin_tangential_stiffness(self.p.g_eff, r, overlap)
     }
@@ -445,7 +445,7 @@ impl Default for HertzMindlinWall {
 
 impl WallForce for HertzMindlinWall {
     /// Tangential spring of the sphere relative to the substrate (as for
-    /// [`HertzMindlin`]: √k_t ξ [√(N m)] by default, ξ [m] with
+    /// [`HertzMindlin`]: √k_t ξ \[√(N m)\] by default, ξ \[m\] with
     /// [`TangentialModel::Displacement`]).
     type History = Vec3;
 

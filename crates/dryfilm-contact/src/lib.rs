@@ -10,7 +10,7 @@
 //!   peak overlap, damping ratio) for the time-step advisor and for tests.
 //!
 //! Units: SI (m, s, kg, N, Pa). Both laws have cutoff 0 (they act only on
-//! overlap), keep a tangential spring [m] as history, never allocate and
+//! overlap), keep a tangential spring \[m\] as history, never allocate and
 //! use no dynamic dispatch in `eval`.
 //!
 //! ```

@@ -17,14 +17,14 @@ pub struct Domain {
 }
 
 impl Domain {
-    /// A film domain: periodic `lx × ly` [m], substrate at z = 0, open above.
+    /// A film domain: periodic `lx × ly` \[m\], substrate at z = 0, open above.
     pub fn film(lx: f64, ly: f64) -> Result<Self> {
         check_positive("domain lx [m]", lx)?;
         check_positive("domain ly [m]", ly)?;
         Ok(Self { lx, ly, lz: None })
     }
 
-    /// A fully periodic bulk box `lx × ly × lz` [m] without a substrate.
+    /// A fully periodic bulk box `lx × ly × lz` \[m\] without a substrate.
     pub fn periodic(lx: f64, ly: f64, lz: f64) -> Result<Self> {
         check_positive("domain lz [m]", lz)?;
         let mut d = Self::film(lx, ly)?;
@@ -32,15 +32,15 @@ impl Domain {
         Ok(d)
     }
 
-    /// Box length in x [m].
+    /// Box length in x \[m\].
     pub fn lx(&self) -> f64 {
         self.lx
     }
-    /// Box length in y [m].
+    /// Box length in y \[m\].
     pub fn ly(&self) -> f64 {
         self.ly
     }
-    /// Period in z [m] when periodic in z, else `None`.
+    /// Period in z \[m\] when periodic in z, else `None`.
     pub fn lz(&self) -> Option<f64> {
         self.lz
     }
@@ -48,12 +48,12 @@ impl Domain {
     pub fn has_substrate(&self) -> bool {
         self.lz.is_none()
     }
-    /// Area of the periodic base lx·ly [m²].
+    /// Area of the periodic base lx·ly \[m²\].
     pub fn area(&self) -> f64 {
         self.lx * self.ly
     }
 
-    /// Minimum-image convention applied to a separation vector `d` [m].
+    /// Minimum-image convention applied to a separation vector `d` \[m\].
     #[inline]
     pub fn min_image(&self, mut d: Vec3) -> Vec3 {
         d.x -= self.lx * (d.x / self.lx).round();

@@ -2,7 +2,7 @@
 
 use thiserror::Error;
 
-/// Result alias with [`Error`].
+/// Result alias with [`enum@Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// Everything that can go wrong in dryfilm, as typed values.
@@ -41,7 +41,7 @@ pub enum Error {
     Unstable {
         /// Step index at which the instability was detected.
         step: u64,
-        /// Simulated time [s].
+        /// Simulated time \[s\].
         time: f64,
         /// Stable id of the offending particle.
         particle: u32,
@@ -49,15 +49,15 @@ pub enum Error {
         quantity: &'static str,
         /// The offending value (SI, or dimensionless for ratios).
         value: f64,
-        /// A time step that the advisor suggests [s].
+        /// A time step that the advisor suggests \[s\].
         suggested_dt: f64,
     },
     /// The chosen time step violates the integrator's or the contact's limit.
     #[error("time step {dt:e} s exceeds the limit {limit:e} s ({reason})")]
     TimeStep {
-        /// The time step [s].
+        /// The time step \[s\].
         dt: f64,
-        /// The limit [s].
+        /// The limit \[s\].
         limit: f64,
         /// Which limit.
         reason: String,

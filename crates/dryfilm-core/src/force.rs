@@ -34,13 +34,13 @@ use std::ops::{Add, AddAssign};
 /// Kinematics and size of one sphere as a force law sees it.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Body {
-    /// Radius [m].
+    /// Radius \[m\].
     pub radius: f64,
-    /// Mass [kg].
+    /// Mass \[kg\].
     pub mass: f64,
-    /// Velocity [m/s].
+    /// Velocity \[m/s\].
     pub vel: Vec3,
-    /// Angular velocity [rad/s].
+    /// Angular velocity \[rad/s\].
     pub omega: Vec3,
     /// Species (material index).
     pub species: u16,
@@ -49,13 +49,13 @@ pub struct Body {
 /// Geometry and kinematics of a sphere pair (i, j).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PairGeom {
-    /// Separation x_j − x_i under the minimum-image convention [m].
+    /// Separation x_j − x_i under the minimum-image convention \[m\].
     pub d: Vec3,
-    /// Centre distance |d| [m].
+    /// Centre distance |d| \[m\].
     pub dist: f64,
-    /// Unit vector from i to j (`+z` when the centres coincide) [-].
+    /// Unit vector from i to j (`+z` when the centres coincide) \[-\].
     pub n: Vec3,
-    /// Surface gap H = dist − r_i − r_j [m]; negative means overlap.
+    /// Surface gap H = dist − r_i − r_j \[m\]; negative means overlap.
     pub gap: f64,
     /// Sphere i.
     pub i: Body,
@@ -64,7 +64,7 @@ pub struct PairGeom {
 }
 
 impl PairGeom {
-    /// Builds the geometry from the separation `d = x_j − x_i` [m] (already
+    /// Builds the geometry from the separation `d = x_j − x_i` \[m\] (already
     /// minimum-imaged) and the two bodies.
     #[inline]
     pub fn new(d: Vec3, i: Body, j: Body) -> Self {
@@ -76,12 +76,12 @@ impl PairGeom {
     pub fn swapped(&self) -> Self {
         Self { d: -self.d, dist: self.dist, n: -self.n, gap: self.gap, i: self.j, j: self.i }
     }
-    /// Effective radius R* = r_i r_j / (r_i + r_j) [m].
+    /// Effective radius R* = r_i r_j / (r_i + r_j) \[m\].
     #[inline]
     pub fn effective_radius(&self) -> f64 {
         self.i.radius * self.j.radius / (self.i.radius + self.j.radius)
     }
-    /// Effective mass m* = m_i m_j / (m_i + m_j) [kg].
+    /// Effective mass m* = m_i m_j / (m_i + m_j) \[kg\].
     #[inline]
     pub fn effective_mass(&self) -> f64 {
         self.i.mass * self.j.mass / (self.i.mass + self.j.mass)
@@ -91,18 +91,18 @@ impl PairGeom {
 /// Output of a pair law.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PairOut {
-    /// Force on i [N]; j receives `-force`.
+    /// Force on i \[N\]; j receives `-force`.
     pub force: Vec3,
-    /// Torque on i about its centre [N m].
+    /// Torque on i about its centre \[N m\].
     pub torque_i: Vec3,
-    /// Torque on j about its centre [N m].
+    /// Torque on j about its centre \[N m\].
     pub torque_j: Vec3,
 }
 
 impl PairOut {
     /// The zero output.
     pub const ZERO: Self = Self { force: Vec3::ZERO, torque_i: Vec3::ZERO, torque_j: Vec3::ZERO };
-    /// A central force on i (no torques) [N].
+    /// A central force on i (no torques) \[N\].
     #[inline]
     pub fn central(force: Vec3) -> Self {
         Self { force, ..Self::ZERO }
@@ -126,16 +126,16 @@ impl AddAssign for PairOut {
 /// Geometry and kinematics of a sphere above the substrate plane z = 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WallGeom {
-    /// Centre position [m] (x, y wrapped; z is the height above the substrate).
+    /// Centre position \[m\] (x, y wrapped; z is the height above the substrate).
     pub pos: Vec3,
-    /// Surface gap to the substrate H = z − r [m]; negative means overlap.
+    /// Surface gap to the substrate H = z − r \[m\]; negative means overlap.
     pub gap: f64,
     /// The sphere.
     pub body: Body,
 }
 
 impl WallGeom {
-    /// Builds the geometry of a sphere at `pos` [m].
+    /// Builds the geometry of a sphere at `pos` \[m\].
     #[inline]
     pub fn new(pos: Vec3, body: Body) -> Self {
         Self { pos, gap: pos.z - body.radius, body }
@@ -145,9 +145,9 @@ impl WallGeom {
 /// Force and torque on one sphere.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BodyOut {
-    /// Force [N].
+    /// Force \[N\].
     pub force: Vec3,
-    /// Torque about the sphere's centre [N m].
+    /// Torque about the sphere's centre \[N m\].
     pub torque: Vec3,
 }
 
@@ -172,7 +172,7 @@ impl AddAssign for BodyOut {
 /// Time and interface, as body and many-body forces see them.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Environment {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub time: f64,
     /// The gas–liquid interface.
     pub interface: InterfaceState,
@@ -189,13 +189,13 @@ pub trait PairForce: Send + Sync {
     /// Per-pair state, created (as `Default`) on first touch and dropped when
     /// the pair separates beyond [`cutoff`](Self::cutoff).
     type History: History;
-    /// Largest surface gap [m] with a non-zero force; the law must return
+    /// Largest surface gap \[m\] with a non-zero force; the law must return
     /// zero beyond it. `f64::NEG_INFINITY` means the law never acts.
     fn cutoff(&self) -> f64;
-    /// Force and torques for the pair. `dt` [s] is the step the history
+    /// Force and torques for the pair. `dt` \[s\] is the step the history
     /// advances by (0 leaves it unchanged).
     fn eval(&self, g: &PairGeom, h: &mut Self::History, dt: f64) -> PairOut;
-    /// Potential energy [J] when the law is conservative, else `None`.
+    /// Potential energy \[J\] when the law is conservative, else `None`.
     fn energy(&self, _g: &PairGeom) -> Option<f64> {
         None
     }
@@ -209,11 +209,11 @@ pub trait PairForce: Send + Sync {
 pub trait WallForce: Send + Sync {
     /// Per-sphere state (e.g. tangential spring against the substrate).
     type History: History;
-    /// Largest surface gap to the substrate [m] with a non-zero force.
+    /// Largest surface gap to the substrate \[m\] with a non-zero force.
     fn cutoff(&self) -> f64;
     /// Force and torque on the sphere.
     fn eval(&self, g: &WallGeom, h: &mut Self::History, dt: f64) -> BodyOut;
-    /// Potential energy [J] when conservative.
+    /// Potential energy \[J\] when conservative.
     fn energy(&self, _g: &WallGeom) -> Option<f64> {
         None
     }
@@ -225,9 +225,9 @@ pub trait WallForce: Send + Sync {
 
 /// A one-body force that sees time and the interface.
 pub trait BodyForce: Send + Sync {
-    /// Force and torque on a sphere at `pos` [m].
+    /// Force and torque on a sphere at `pos` \[m\].
     fn eval(&self, pos: Vec3, b: &Body, env: &Environment) -> BodyOut;
-    /// Potential energy [J] when conservative.
+    /// Potential energy \[J\] when conservative.
     fn energy(&self, _pos: Vec3, _b: &Body, _env: &Environment) -> Option<f64> {
         None
     }
@@ -241,7 +241,7 @@ pub trait BodyForce: Send + Sync {
 /// (and by [`BruteForceQuery`] for tests), so force crates never depend on it.
 pub trait NeighbourQuery: Sync {
     /// Calls `f(j, d)` once for every particle `j != i` whose centre lies within
-    /// `radius` [m] of particle `i` (storage index), with `d = x_j − x_i`
+    /// `radius` \[m\] of particle `i` (storage index), with `d = x_j − x_i`
     /// (minimum image). `radius` must not exceed half the shortest period.
     fn for_each_within<F: FnMut(usize, Vec3)>(&self, i: usize, radius: f64, f: F);
     /// Horizontal ring search around particle `i`: calls `f(j, d)` for the
@@ -252,7 +252,7 @@ pub trait NeighbourQuery: Sync {
     /// `(k − 1) · ring_width()` away horizontally. Returns `false` once `ring`
     /// lies wholly beyond half the box (nothing more to find).
     fn for_each_in_ring<F: FnMut(usize, Vec3)>(&self, i: usize, ring: usize, f: F) -> bool;
-    /// Width of one ring [m].
+    /// Width of one ring \[m\].
     fn ring_width(&self) -> f64;
 }
 
@@ -269,12 +269,12 @@ pub struct SystemView<'a> {
 
 /// A general many-body force law.
 pub trait Force: Send + Sync {
-    /// Largest centre distance [m] the law queries through
+    /// Largest centre distance \[m\] the law queries through
     /// [`NeighbourQuery::for_each_within`] (0 when it only uses rings).
     fn query_radius(&self, _particles: &Particles) -> f64 {
         0.0
     }
-    /// Adds this law's forces and torques [N, N m] (indexed by storage).
+    /// Adds this law's forces and torques \[N, N m\] (indexed by storage).
     fn accumulate<Q: NeighbourQuery>(
         &mut self,
         sys: &SystemView<'_>,
@@ -301,7 +301,7 @@ pub struct BruteForceQuery<'a> {
     pub particles: &'a Particles,
     /// The box.
     pub domain: &'a Domain,
-    /// Ring width for the annular ring search [m].
+    /// Ring width for the annular ring search \[m\].
     pub ring_width: f64,
 }
 

@@ -6,17 +6,17 @@ use crate::error::{check_non_negative, check_positive, Result};
 /// State of the interface at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct InterfaceState {
-    /// Film thickness h [m] (height of the gas–liquid plane above z = 0).
+    /// Film thickness h \[m\] (height of the gas–liquid plane above z = 0).
     pub height: f64,
-    /// Rate of change dh/dt [m/s] (negative while drying).
+    /// Rate of change dh/dt \[m/s\] (negative while drying).
     pub velocity: f64,
 }
 
 /// Film thickness as a function of time.
 pub trait InterfaceLaw: Send + Sync {
-    /// Film thickness h(t) [m] at time `t` [s]; never negative.
+    /// Film thickness h(t) \[m\] at time `t` \[s\]; never negative.
     fn height(&self, t: f64) -> f64;
-    /// dh/dt [m/s] at time `t` [s]. Default: central difference with a 1 ps step.
+    /// dh/dt \[m/s\] at time `t` \[s\]. Default: central difference with a 1 ps step.
     fn velocity(&self, t: f64) -> f64 {
         let dt = 1e-12;
         (self.height(t + dt) - self.height((t - dt).max(0.0))) / (t + dt - (t - dt).max(0.0))
@@ -37,7 +37,7 @@ pub struct ConstantEvaporation {
 }
 
 impl ConstantEvaporation {
-    /// Initial thickness `h0` [m] (> 0) falling at `rate` [m/s] (≥ 0).
+    /// Initial thickness `h0` \[m\] (> 0) falling at `rate` \[m/s\] (≥ 0).
     pub fn new(h0: f64, rate: f64) -> Result<Self> {
         check_positive("initial film thickness h0 [m]", h0)?;
         check_non_negative("evaporation rate [m/s]", rate)?;
@@ -47,15 +47,15 @@ impl ConstantEvaporation {
     pub fn paper() -> Self {
         Self { h0: 150e-9, rate: 10e-3 }
     }
-    /// Initial thickness h0 [m].
+    /// Initial thickness h0 \[m\].
     pub fn h0(&self) -> f64 {
         self.h0
     }
-    /// Evaporation rate v_e [m/s].
+    /// Evaporation rate v_e \[m/s\].
     pub fn rate(&self) -> f64 {
         self.rate
     }
-    /// Time at which the film is dry, h0 / v_e [s] (infinite when v_e = 0).
+    /// Time at which the film is dry, h0 / v_e \[s\] (infinite when v_e = 0).
     pub fn dry_time(&self) -> f64 {
         if self.rate > 0.0 {
             self.h0 / self.rate
@@ -100,7 +100,7 @@ pub struct TabulatedInterface {
 }
 
 impl TabulatedInterface {
-    /// `points` are (t [s], h [m]) with strictly increasing finite t and h ≥ 0; at least one point.
+    /// `points` are (t \[s\], h \[m\]) with strictly increasing finite t and h ≥ 0; at least one point.
     pub fn new(points: &[(f64, f64)]) -> Result<Self> {
         if points.is_empty() {
             return Err(crate::Error::Inconsistent("tabulated interface needs at least one (t, h) point".into()));

@@ -7,7 +7,7 @@
 //! ([`InterfaceLaw`]), the error type ([`Error`]) and the force traits with
 //! their composition ([`force`]).
 //!
-//! With the `testkit` feature, [`testkit`] offers proptest strategies and
+//! With the `testkit` feature, `testkit` offers proptest strategies and
 //! one-line conformance checks for force-law authors.
 //!
 //! Units: SI throughout (m, s, kg, N, J, V, K), `f64` everywhere.
@@ -23,7 +23,7 @@ pub mod particles;
 pub mod testkit;
 pub mod units;
 
-/// Three-vector of `f64` (glam's `DVec3`): positions [m], velocities [m/s], forces [N]…
+/// Three-vector of `f64` (glam's `DVec3`): positions \[m\], velocities \[m/s\], forces \[N\]…
 pub type Vec3 = glam::DVec3;
 
 pub use domain::Domain;

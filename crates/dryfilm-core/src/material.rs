@@ -9,11 +9,11 @@ use crate::units::{celsius, BOLTZMANN};
 /// state the particle material (see docs/physics.md).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Material {
-    /// Mass density ρ [kg/m³].
+    /// Mass density ρ \[kg/m³\].
     pub density: f64,
-    /// Young's modulus E [Pa].
+    /// Young's modulus E \[Pa\].
     pub youngs_modulus: f64,
-    /// Poisson's ratio ν [-], in (−1, 0.5).
+    /// Poisson's ratio ν \[-\], in (−1, 0.5).
     pub poisson_ratio: f64,
 }
 
@@ -32,23 +32,23 @@ impl Material {
         Self { density: 2200.0, youngs_modulus: 73.0e9, poisson_ratio: 0.17 }
     }
 
-    /// Shear modulus G = E / (2(1 + ν)) [Pa].
+    /// Shear modulus G = E / (2(1 + ν)) \[Pa\].
     pub fn shear_modulus(&self) -> f64 {
         self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
     }
 
-    /// Mass of a sphere of radius `r` [kg].
+    /// Mass of a sphere of radius `r` \[kg\].
     pub fn sphere_mass(&self, r: f64) -> f64 {
         self.density * crate::units::sphere_volume(r)
     }
 
-    /// Effective Young's modulus of a contact, 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ [Pa].
+    /// Effective Young's modulus of a contact, 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ \[Pa\].
     pub fn effective_modulus(a: &Material, b: &Material) -> f64 {
         1.0 / ((1.0 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus
             + (1.0 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus)
     }
 
-    /// Effective shear modulus of a contact, 1/G* = (2−ν₁)/G₁ + (2−ν₂)/G₂ [Pa].
+    /// Effective shear modulus of a contact, 1/G* = (2−ν₁)/G₁ + (2−ν₂)/G₂ \[Pa\].
     pub fn effective_shear_modulus(a: &Material, b: &Material) -> f64 {
         1.0 / ((2.0 - a.poisson_ratio) / a.shear_modulus() + (2.0 - b.poisson_ratio) / b.shear_modulus())
     }
@@ -63,9 +63,9 @@ impl Default for Material {
 /// The liquid the spheres are suspended in.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Solvent {
-    /// Dynamic viscosity μ [Pa s].
+    /// Dynamic viscosity μ \[Pa s\].
     pub viscosity: f64,
-    /// Absolute temperature T [K].
+    /// Absolute temperature T \[K\].
     pub temperature: f64,
 }
 
@@ -82,22 +82,22 @@ impl Solvent {
         Self { viscosity: 1.0e-3, temperature: celsius(20.0) }
     }
 
-    /// Thermal energy k_B T [J].
+    /// Thermal energy k_B T \[J\].
     pub fn kt(&self) -> f64 {
         BOLTZMANN * self.temperature
     }
 
-    /// Translational Stokes drag coefficient ξ = 6πμr of a sphere of radius `r` [kg/s].
+    /// Translational Stokes drag coefficient ξ = 6πμr of a sphere of radius `r` \[kg/s\].
     pub fn stokes_drag(&self, r: f64) -> f64 {
         6.0 * std::f64::consts::PI * self.viscosity * r
     }
 
-    /// Rotational Stokes drag coefficient 8πμr³ of a sphere [N m s].
+    /// Rotational Stokes drag coefficient 8πμr³ of a sphere \[N m s\].
     pub fn rotational_drag(&self, r: f64) -> f64 {
         8.0 * std::f64::consts::PI * self.viscosity * r * r * r
     }
 
-    /// Stokes–Einstein diffusion coefficient D = k_B T / (6πμr) [m²/s].
+    /// Stokes–Einstein diffusion coefficient D = k_B T / (6πμr) \[m²/s\].
     pub fn diffusion_coefficient(&self, r: f64) -> f64 {
         self.kt() / self.stokes_drag(r)
     }

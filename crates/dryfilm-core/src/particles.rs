@@ -14,8 +14,8 @@ pub type ParticleId = u32;
 /// [`ParticleId`]. Radii, masses and moments of inertia are per particle,
 /// so polydisperse suspensions are allowed.
 ///
-/// Units: positions [m], velocities [m/s], angular velocities [rad/s],
-/// radii [m], masses [kg], moments of inertia [kg m²].
+/// Units: positions \[m\], velocities \[m/s\], angular velocities \[rad/s\],
+/// radii \[m\], masses \[kg\], moments of inertia \[kg m²\].
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Particles {
     pos: Vec<Vec3>,
@@ -33,17 +33,17 @@ pub struct Particles {
 /// constant properties, for integrators.
 #[derive(Debug)]
 pub struct KinematicsMut<'a> {
-    /// Positions [m].
+    /// Positions \[m\].
     pub pos: &'a mut [Vec3],
-    /// Velocities [m/s].
+    /// Velocities \[m/s\].
     pub vel: &'a mut [Vec3],
-    /// Angular velocities [rad/s].
+    /// Angular velocities \[rad/s\].
     pub omega: &'a mut [Vec3],
-    /// Radii [m].
+    /// Radii \[m\].
     pub radius: &'a [f64],
-    /// Masses [kg].
+    /// Masses \[kg\].
     pub mass: &'a [f64],
-    /// Moments of inertia [kg m²].
+    /// Moments of inertia \[kg m²\].
     pub inertia: &'a [f64],
     /// Stable ids.
     pub id: &'a [ParticleId],
@@ -122,27 +122,27 @@ impl Particles {
     pub fn is_empty(&self) -> bool {
         self.pos.is_empty()
     }
-    /// Positions [m].
+    /// Positions \[m\].
     pub fn pos(&self) -> &[Vec3] {
         &self.pos
     }
-    /// Velocities [m/s].
+    /// Velocities \[m/s\].
     pub fn vel(&self) -> &[Vec3] {
         &self.vel
     }
-    /// Angular velocities [rad/s].
+    /// Angular velocities \[rad/s\].
     pub fn omega(&self) -> &[Vec3] {
         &self.omega
     }
-    /// Radii [m].
+    /// Radii \[m\].
     pub fn radius(&self) -> &[f64] {
         &self.radius
     }
-    /// Masses [kg].
+    /// Masses \[kg\].
     pub fn mass(&self) -> &[f64] {
         &self.mass
     }
-    /// Moments of inertia [kg m²].
+    /// Moments of inertia \[kg m²\].
     pub fn inertia(&self) -> &[f64] {
         &self.inertia
     }
@@ -154,15 +154,15 @@ impl Particles {
     pub fn ids(&self) -> &[ParticleId] {
         &self.id
     }
-    /// Positions, mutable [m].
+    /// Positions, mutable \[m\].
     pub fn pos_mut(&mut self) -> &mut [Vec3] {
         &mut self.pos
     }
-    /// Velocities, mutable [m/s].
+    /// Velocities, mutable \[m/s\].
     pub fn vel_mut(&mut self) -> &mut [Vec3] {
         &mut self.vel
     }
-    /// Angular velocities, mutable [rad/s].
+    /// Angular velocities, mutable \[rad/s\].
     pub fn omega_mut(&mut self) -> &mut [Vec3] {
         &mut self.omega
     }
@@ -170,7 +170,7 @@ impl Particles {
     pub fn next_id(&self) -> ParticleId {
         self.next_id
     }
-    /// Largest radius [m] (0 when empty).
+    /// Largest radius \[m\] (0 when empty).
     pub fn max_radius(&self) -> f64 {
         self.radius.iter().copied().fold(0.0, f64::max)
     }
@@ -225,7 +225,7 @@ impl Particles {
         Ok(())
     }
 
-    /// Total translational + rotational kinetic energy Σ ½mv² + ½Iω² [J].
+    /// Total translational + rotational kinetic energy Σ ½mv² + ½Iω² \[J\].
     pub fn kinetic_energy(&self) -> f64 {
         (0..self.len())
             .map(|i| {
@@ -235,17 +235,17 @@ impl Particles {
             .sum()
     }
 
-    /// Translational kinetic energy Σ ½mv² [J].
+    /// Translational kinetic energy Σ ½mv² \[J\].
     pub fn kinetic_energy_translational(&self) -> f64 {
         (0..self.len()).map(|i| 0.5 * self.mass[i] * self.vel[i].length_squared()).sum()
     }
 
-    /// Total linear momentum Σ m v [kg m/s].
+    /// Total linear momentum Σ m v \[kg m/s\].
     pub fn momentum(&self) -> Vec3 {
         (0..self.len()).map(|i| self.mass[i] * self.vel[i]).fold(Vec3::ZERO, |a, b| a + b)
     }
 
-    /// Total angular momentum about the origin Σ (x × m v + I ω) [kg m²/s]
+    /// Total angular momentum about the origin Σ (x × m v + I ω) \[kg m²/s\]
     /// (positions as stored, i.e. unwrapped only if the caller keeps them so).
     pub fn angular_momentum(&self) -> Vec3 {
         (0..self.len())

@@ -103,22 +103,22 @@ use std::fmt;
 // ---------------------------------------------------------------------------
 // Specs
 
-/// The input domain to sample: sizes, gaps, speeds, species. Lengths [m],
-/// speeds [m/s], angular speeds [rad/s], density [kg/m³].
+/// The input domain to sample: sizes, gaps, speeds, species. Lengths \[m\],
+/// speeds \[m/s\], angular speeds \[rad/s\], density \[kg/m³\].
 ///
 /// Radii are drawn independently for the two spheres (polydisperse pairs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SampleSpec {
-    /// Radius range `(min, max)` [m], `0 < min <= max`.
+    /// Radius range `(min, max)` \[m\], `0 < min <= max`.
     pub radius: (f64, f64),
-    /// Surface-gap range `(min, max)` [m]; negative means overlap. A gap
+    /// Surface-gap range `(min, max)` \[m\]; negative means overlap. A gap
     /// below −(r_i + r_j) is clamped to coincident centres (dist = 0).
     pub gap: (f64, f64),
-    /// Mass density used to give each sphere its mass ρ·(4/3)πr³ [kg/m³].
+    /// Mass density used to give each sphere its mass ρ·(4/3)πr³ \[kg/m³\].
     pub density: f64,
-    /// Largest velocity component [m/s] (components uniform in ±max).
+    /// Largest velocity component \[m/s\] (components uniform in ±max).
     pub max_speed: f64,
-    /// Largest angular-velocity component [rad/s].
+    /// Largest angular-velocity component \[rad/s\].
     pub max_omega: f64,
     /// Species are drawn from `0..species` (at least 1).
     pub species: u16,
@@ -141,14 +141,14 @@ impl Default for SampleSpec {
 /// Parameters of the built-in collision test ([`Check::Collision`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CollisionSpec {
-    /// Impact-speed range `(min, max)` [m/s], `0 < min <= max`.
+    /// Impact-speed range `(min, max)` \[m/s\], `0 < min <= max`.
     pub speed: (f64, f64),
     /// Largest impact angle between the approach velocity and the line of
-    /// centres (wall: the normal) [rad], in `[0, π/2)`.
+    /// centres (wall: the normal) \[rad\], in `[0, π/2)`.
     pub max_angle: f64,
     /// Time steps per (measured) contact duration, at least 50.
     pub steps_per_contact: u32,
-    /// Allowed relative energy gain beyond the integration-error estimate [-].
+    /// Allowed relative energy gain beyond the integration-error estimate \[-\].
     pub energy_tol: f64,
     /// Moment of inertia as a fraction of m r² (0.4 for solid spheres).
     pub inertia_factor: f64,
@@ -177,17 +177,17 @@ impl Default for CollisionSpec {
 pub struct LawSpec {
     /// The input domain.
     pub sample: SampleSpec,
-    /// Time step [s] by which histories advance in the sequence checks.
+    /// Time step \[s\] by which histories advance in the sequence checks.
     pub dt: f64,
-    /// Relative tolerance of the symmetry checks [-].
+    /// Relative tolerance of the symmetry checks \[-\].
     pub rel_tol: f64,
-    /// Finite-difference step relative to the local length scale [-].
+    /// Finite-difference step relative to the local length scale \[-\].
     pub fd_step: f64,
-    /// Relative tolerance of the finite-difference check [-].
+    /// Relative tolerance of the finite-difference check \[-\].
     pub fd_rel_tol: f64,
     /// Friction coefficient μ of a frictional law; `None` skips [`Check::Friction`].
     pub friction: Option<f64>,
-    /// Relative slack on μ|F_n| [-].
+    /// Relative slack on μ|F_n| \[-\].
     pub friction_tol: f64,
     /// Collision test; `None` skips [`Check::Collision`] (use it for contact laws).
     pub collision: Option<CollisionSpec>,
@@ -397,7 +397,7 @@ pub fn pair_geom(spec: &SampleSpec) -> impl Strategy<Value = PairGeom> {
 }
 
 /// A sphere above the substrate: a [`body`] at a random (x, y) in
-/// `[0, width)²` [m] with a gap to the plane z = 0 in the spec's range
+/// `[0, width)²` \[m\] with a gap to the plane z = 0 in the spec's range
 /// (the centre height is clamped at 0).
 pub fn wall_geom(spec: &SampleSpec, width: f64) -> impl Strategy<Value = WallGeom> {
     let s = *spec;
@@ -440,7 +440,7 @@ fn step_draw(s: &SampleSpec) -> impl Strategy<Value = StepDraw> {
         })
 }
 
-/// Largest rotation of the line of centres between two steps of a sequence [rad].
+/// Largest rotation of the line of centres between two steps of a sequence \[rad\].
 const MAX_TILT: f64 = 0.05;
 
 fn rotate_about(v: Vec3, axis: Vec3, angle: f64) -> Vec3 {
@@ -449,7 +449,7 @@ fn rotate_about(v: Vec3, axis: Vec3, angle: f64) -> Vec3 {
 
 /// A sequence of up to `len` (at least 1) evaluations of one pair with
 /// history: each element is the geometry and the step `dt_k ∈ [dt/2, 3dt/2]`
-/// [s]. The gap performs a random walk over the spec's range (steps of 1/8
+/// \[s\]. The gap performs a random walk over the spec's range (steps of 1/8
 /// of its width, so contacts last several steps, end and start again), the
 /// line of centres turns by up to 0.05 rad per step, and the velocities and
 /// spins are redrawn at each step. Radii, masses and species stay fixed.
@@ -476,7 +476,7 @@ pub fn pair_sequence(spec: &SampleSpec, dt: f64, len: usize) -> impl Strategy<Va
 
 /// A sequence of up to `len` (at least 1) evaluations of one sphere against
 /// the substrate with history (see [`pair_sequence`]): the gap walks over
-/// the spec's range, (x, y) drifts inside `[0, width)²` [m], velocities and
+/// the spec's range, (x, y) drifts inside `[0, width)²` \[m\], velocities and
 /// spins are redrawn at each step.
 pub fn wall_sequence(
     spec: &SampleSpec,
@@ -623,7 +623,7 @@ fn jiggle(v: Vec3, len: f64) -> Vec3 {
     v + Vec3::new(len, -len, len)
 }
 
-/// The pair with d moved by `len` [m] per component and the velocities and
+/// The pair with d moved by `len` \[m\] per component and the velocities and
 /// spins by 4ε relative: a rounding-size perturbation.
 fn jiggle_pair(g: &PairGeom, len: f64) -> PairGeom {
     let e = 4.0 * f64::EPSILON;
@@ -867,7 +867,7 @@ pub fn check_pair_cutoff<L: PairForce>(law: &L, spec: &LawSpec) -> CheckResult {
 /// image shift…). A law whose output is a near-cancelling sum (elastic and
 /// damping forces at the end of a restitution) amplifies such rounding, so
 /// each step also evaluates the law at the original inputs perturbed by the
-/// rounding length `noise(g)` [m] (velocities and spins by 4ε), and allows
+/// rounding length `noise(g)` \[m\] (velocities and spins by 4ε), and allows
 /// `NOISE_FACTOR` (8) times that response on top of `tol`·scale.
 #[allow(clippy::too_many_arguments)]
 fn compare_pair_sequences<L: PairForce>(
@@ -1254,7 +1254,7 @@ struct Resolved {
     fine: f64,
     /// Integration-error estimate |ΔE(dt) − ΔE(dt/2)| (relative).
     error: f64,
-    /// The fine step [s].
+    /// The fine step \[s\].
     dt: f64,
 }
 
@@ -1477,7 +1477,7 @@ pub fn check_wall_cutoff<W: WallForce>(law: &W, spec: &LawSpec) -> CheckResult {
 }
 
 /// As [`compare_pair_sequences`], for a sphere on the substrate; `noise(g)`
-/// is the rounding length of the position [m].
+/// is the rounding length of the position \[m\].
 #[allow(clippy::too_many_arguments)]
 fn compare_wall_sequences<W: WallForce>(
     law: &W,

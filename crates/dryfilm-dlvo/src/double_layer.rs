@@ -31,15 +31,15 @@ use std::f64::consts::PI;
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Screening {
     electrolyte: Electrolyte,
-    /// κ [1/m].
+    /// κ \[1/m\].
     kappa: f64,
-    /// 128 π n k_B T / κ [N/m]: F = prefactor · R* · Θ_i Θ_j · e^{−κH}.
+    /// 128 π n k_B T / κ \[N/m\]: F = prefactor · R* · Θ_i Θ_j · e^{−κH}.
     prefactor: f64,
-    /// Relative tolerance of the cutoff [-].
+    /// Relative tolerance of the cutoff \[-\].
     tolerance: f64,
     /// H_c = ln(1/tol)/κ \[m\].
     cutoff: f64,
-    /// e^{−κ H_c} [-] (= tol up to rounding).
+    /// e^{−κ H_c} \[-\] (= tol up to rounding).
     tail: f64,
 }
 
@@ -161,7 +161,7 @@ impl DoubleLayer {
     pub fn electrolyte(&self) -> &Electrolyte {
         &self.screening.electrolyte
     }
-    /// Inverse Debye length κ [1/m].
+    /// Inverse Debye length κ \[1/m\].
     pub fn kappa(&self) -> f64 {
         self.screening.kappa
     }
@@ -169,7 +169,7 @@ impl DoubleLayer {
     pub fn debye_length(&self) -> f64 {
         1.0 / self.screening.kappa
     }
-    /// Cutoff tolerance relative to the contact force [-].
+    /// Cutoff tolerance relative to the contact force \[-\].
     pub fn tolerance(&self) -> f64 {
         self.screening.tolerance
     }
@@ -181,7 +181,7 @@ impl DoubleLayer {
     pub fn zeta(&self, s: u16) -> f64 {
         lookup(&self.zeta, s)
     }
-    /// Reduced surface potential Θ of species `s` [-].
+    /// Reduced surface potential Θ of species `s` \[-\].
     pub fn theta(&self, s: u16) -> f64 {
         lookup(&self.theta, s)
     }
@@ -292,7 +292,7 @@ impl DoubleLayerWall {
     pub fn electrolyte(&self) -> &Electrolyte {
         &self.screening.electrolyte
     }
-    /// Inverse Debye length κ [1/m].
+    /// Inverse Debye length κ \[1/m\].
     pub fn kappa(&self) -> f64 {
         self.screening.kappa
     }
@@ -300,7 +300,7 @@ impl DoubleLayerWall {
     pub fn debye_length(&self) -> f64 {
         1.0 / self.screening.kappa
     }
-    /// Cutoff tolerance relative to the contact force [-].
+    /// Cutoff tolerance relative to the contact force \[-\].
     pub fn tolerance(&self) -> f64 {
         self.screening.tolerance
     }
@@ -312,7 +312,7 @@ impl DoubleLayerWall {
     pub fn zeta(&self, s: u16) -> f64 {
         lookup(&self.zeta, s)
     }
-    /// Reduced surface potential Θ of particle species `s` [-].
+    /// Reduced surface potential Θ of particle species `s` \[-\].
     pub fn theta(&self, s: u16) -> f64 {
         lookup(&self.theta, s)
     }
@@ -320,7 +320,7 @@ impl DoubleLayerWall {
     pub fn substrate_zeta(&self) -> f64 {
         self.substrate_zeta
     }
-    /// Reduced surface potential Θ_s of the substrate [-].
+    /// Reduced surface potential Θ_s of the substrate \[-\].
     pub fn substrate_theta(&self) -> f64 {
         self.substrate_theta
     }

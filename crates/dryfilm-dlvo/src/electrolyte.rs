@@ -17,27 +17,27 @@ use dryfilm_core::{Error, Solvent};
 /// docs/physics.md, DLVO section).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Electrolyte {
-    /// Bulk salt concentration c [mol/L] (1 mM = 1e-3 mol/L); each of the two
-    /// ion species has the number density n = 1000 N_A c [1/m³].
+    /// Bulk salt concentration c \[mol/L\] (1 mM = 1e-3 mol/L); each of the two
+    /// ion species has the number density n = 1000 N_A c \[1/m³\].
     pub concentration_mol_per_l: f64,
-    /// Ionic valency Z of the symmetric Z:Z electrolyte [-] (1 for NaCl).
+    /// Ionic valency Z of the symmetric Z:Z electrolyte \[-\] (1 for NaCl).
     pub valency: u32,
-    /// Relative permittivity ε_r of the solvent [-] (80.2 for water at 20 °C).
+    /// Relative permittivity ε_r of the solvent \[-\] (80.2 for water at 20 °C).
     pub relative_permittivity: f64,
     /// Absolute temperature T \[K\].
     pub temperature: f64,
 }
 
-/// Largest accepted salt concentration [mol/L] (beyond it DLVO theory has no
+/// Largest accepted salt concentration \[mol/L\] (beyond it DLVO theory has no
 /// meaning and the value is almost surely a unit mistake).
 pub const MAX_CONCENTRATION_MOL_PER_L: f64 = 10.0;
 
 impl Electrolyte {
     /// Builds a validated electrolyte.
     ///
-    /// * `concentration_mol_per_l` [mol/L] in (0, 10],
-    /// * `valency` [-] ≥ 1,
-    /// * `relative_permittivity` [-] ≥ 1 and finite,
+    /// * `concentration_mol_per_l` \[mol/L\] in (0, 10],
+    /// * `valency` \[-\] ≥ 1,
+    /// * `relative_permittivity` \[-\] ≥ 1 and finite,
     /// * `temperature` \[K\] > 0 and finite.
     pub fn new(
         concentration_mol_per_l: f64,
@@ -66,7 +66,7 @@ impl Electrolyte {
         Self { concentration_mol_per_l: 1e-3, valency: 1, relative_permittivity: 80.2, temperature: celsius(20.0) }
     }
 
-    /// The same electrolyte at another concentration [mol/L] (validated).
+    /// The same electrolyte at another concentration \[mol/L\] (validated).
     pub fn with_concentration(self, concentration_mol_per_l: f64) -> Result<Self> {
         Self::new(concentration_mol_per_l, self.valency, self.relative_permittivity, self.temperature)
     }
@@ -91,14 +91,14 @@ impl Electrolyte {
         BOLTZMANN * self.temperature
     }
 
-    /// Number density of each ion species n = 1000 N_A c [1/m³]
+    /// Number density of each ion species n = 1000 N_A c \[1/m³\]
     /// (6.022e23 m⁻³ at 1 mM).
     #[inline]
     pub fn number_density(&self) -> f64 {
         1000.0 * AVOGADRO * self.concentration_mol_per_l
     }
 
-    /// Inverse Debye length κ = √(2 n Z² e² / (ε0 ε_r k_B T)) [1/m]
+    /// Inverse Debye length κ = √(2 n Z² e² / (ε0 ε_r k_B T)) \[1/m\]
     /// (the paper's Eq. 9b).
     #[inline]
     pub fn kappa(&self) -> f64 {
@@ -113,7 +113,7 @@ impl Electrolyte {
         1.0 / self.kappa()
     }
 
-    /// Reduced surface potential Θ = tanh(Z e ζ / (4 k_B T)) [-] of a surface
+    /// Reduced surface potential Θ = tanh(Z e ζ / (4 k_B T)) \[-\] of a surface
     /// with zeta potential `zeta` \[V\] (the paper's Eq. 9b; −0.458 at −50 mV,
     /// 20 °C, Z = 1).
     #[inline]

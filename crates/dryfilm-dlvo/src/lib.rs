@@ -14,7 +14,7 @@
 //! | [`VanDerWaals`] | pair | −A R*/(6H²) ([`VdwForm::SmallGap`]) or full Hamaker ([`VdwForm::Hamaker`]) |
 //! | [`VanDerWaalsWall`] | wall | −A r/(6H²) or −2A r³/(3H²(H+2r)²) |
 //!
-//! κ and Θ come from an [`Electrolyte`] (concentration [mol/L], valency,
+//! κ and Θ come from an [`Electrolyte`] (concentration \[mol/L\], valency,
 //! ε_r, T) and the zeta potentials \[V\]. Every law is stateless (History =
 //! `()`), central, conservative (energies for finite-difference tests) and
 //! finite for every gap including overlap (double layer frozen at H ≤ 0, van
@@ -56,7 +56,7 @@ pub use vdw::{VanDerWaals, VanDerWaalsWall, VdwForm, MAX_ABS_HAMAKER};
 
 use dryfilm_core::{Error, Result};
 
-/// Default cutoff tolerance [-]: each law is cut where its force has fallen to
+/// Default cutoff tolerance \[-\]: each law is cut where its force has fallen to
 /// 1e-3 of its contact value (66.6 nm for the paper's double layer, 12.6 nm
 /// for the van der Waals force with H_min = 0.4 nm).
 pub const DEFAULT_TOLERANCE: f64 = 1e-3;
@@ -105,7 +105,7 @@ pub struct DlvoParams {
     pub h_min: f64,
     /// Van der Waals expression (paper: small gap).
     pub form: VdwForm,
-    /// Cutoff tolerance relative to each law's contact force [-] (1e-3).
+    /// Cutoff tolerance relative to each law's contact force \[-\] (1e-3).
     pub tolerance: f64,
 }
 

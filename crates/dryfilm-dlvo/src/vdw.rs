@@ -9,10 +9,10 @@
 //! | small gap, U | −A R*/(6H) | −A r/(6H) |
 //! | small gap, F | −A R*/(6H²) (equal spheres −A r/(12H²), Eq. 10) | −A r/(6H²) |
 //! | Hamaker, U | −(A/6)[2r_ir_j/(L²−(r_i+r_j)²) + 2r_ir_j/(L²−(r_i−r_j)²) + ln((L²−(r_i+r_j)²)/(L²−(r_i−r_j)²))] | −(A/6)[r/H + r/(H+2r) + ln(H/(H+2r))] |
-//! | Hamaker, F | −(32/3) A (r_ir_j)³ L / [H²(H+2r_i+2r_j)²(H+2r_i)²(H+2r_j)²] | −(2/3) A r³/[H²(H+2r)²] |
+//! | Hamaker, F | −(32/3) A (r_ir_j)³ L / [H²(H+2r_i+2r_j)²(H+2r_i)²(H+2r_j)²] | −(2/3) A r³/\[H²(H+2r)²\] |
 //!
 //! Both Hamaker forms reduce to the small-gap form as H/r → 0; for equal
-//! spheres F_Hamaker/F_small = 128 r⁵/[(2r+H)³(4r+H)²] ≈ 1 − 2H/r, for the
+//! spheres F_Hamaker/F_small = 128 r⁵/\[(2r+H)³(4r+H)²\] ≈ 1 − 2H/r, for the
 //! plate 4r²/(2r+H)² ≈ 1 − H/r.
 //!
 //! Edges: the gap is clamped at H_min (default 0.4 nm) — for H < H_min
@@ -170,7 +170,7 @@ macro_rules! common_accessors {
         pub fn form(&self) -> VdwForm {
             self.p.form
         }
-        /// Cutoff tolerance relative to the force at H_min [-].
+        /// Cutoff tolerance relative to the force at H_min \[-\].
         pub fn tolerance(&self) -> f64 {
             self.p.tolerance
         }

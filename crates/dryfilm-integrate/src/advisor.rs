@@ -42,13 +42,13 @@ use dryfilm_core::error::{check_non_negative, check_positive, check_range};
 use dryfilm_core::{Error, Material, Particles, Result, Vec3};
 use std::fmt;
 
-/// Fraction of the Hertz contact time in the rule (20 steps per collision) [-].
+/// Fraction of the Hertz contact time in the rule (20 steps per collision) \[-\].
 pub const CONTACT_TIME_FRACTION: f64 = 1.0 / 20.0;
-/// Fraction of the Rayleigh time in the rule [-].
+/// Fraction of the Rayleigh time in the rule \[-\].
 pub const RAYLEIGH_FRACTION: f64 = 0.2;
-/// Fraction of 2/ω of the stiffest contact mode in the rule [-].
+/// Fraction of 2/ω of the stiffest contact mode in the rule \[-\].
 pub const OMEGA_FRACTION: f64 = 0.2;
-/// Safety fraction of the scheme's stability limits in the rule [-].
+/// Safety fraction of the scheme's stability limits in the rule \[-\].
 pub const STABILITY_FRACTION: f64 = 0.5;
 
 /// Reference load of the stiffest contact.
@@ -76,7 +76,7 @@ pub enum DtPolicy {
 /// The scene as the advisor sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdvisorInput {
-    /// Sphere material (density [kg/m³], E \[Pa\], ν [-]).
+    /// Sphere material (density \[kg/m³\], E \[Pa\], ν \[-\]).
     pub material: Material,
     /// Substrate material; `None`: no sphere–substrate contact.
     pub substrate: Option<Material>,
@@ -84,7 +84,7 @@ pub struct AdvisorInput {
     pub radius: f64,
     /// Sphere mass \[kg\]; `None`: ρ·4/3 π r³.
     pub mass: Option<f64>,
-    /// Reference impact speed for the Hertz contact time [m/s].
+    /// Reference impact speed for the Hertz contact time \[m/s\].
     pub reference_speed: f64,
     /// Reference load for the contact stiffness.
     pub load: ContactLoad,
@@ -174,15 +174,15 @@ pub struct ContactScales {
     pub contact_time: f64,
     /// Overlap at the reference load δ \[m\].
     pub overlap: f64,
-    /// Normal stiffness k_n = 2E*√(R*δ) [N/m].
+    /// Normal stiffness k_n = 2E*√(R*δ) \[N/m\].
     pub normal_stiffness: f64,
-    /// Tangential stiffness k_t = 8G*√(R*δ) [N/m].
+    /// Tangential stiffness k_t = 8G*√(R*δ) \[N/m\].
     pub tangential_stiffness: f64,
-    /// Normal frequency √(k_n/m*) [rad/s].
+    /// Normal frequency √(k_n/m*) \[rad/s\].
     pub normal_omega: f64,
-    /// Tangential frequency √(k_t/((2/7) m*)) [rad/s].
+    /// Tangential frequency √(k_t/((2/7) m*)) \[rad/s\].
     pub tangential_omega: f64,
-    /// Normal Voigt damping coefficient η_n [kg/s] (0 for elastic contacts).
+    /// Normal Voigt damping coefficient η_n \[kg/s\] (0 for elastic contacts).
     pub normal_damping: f64,
     /// The scheme's linear-stability limit on this normal contact \[s\]
     /// (`None`: stable for every dt probed). When the contact damping makes
@@ -215,11 +215,11 @@ pub struct TimeStepReport {
     pub radius: f64,
     /// Sphere mass \[kg\].
     pub mass: f64,
-    /// Stokes drag ξ = 6πμr in use [kg/s] (0 without drag).
+    /// Stokes drag ξ = 6πμr in use \[kg/s\] (0 without drag).
     pub drag: f64,
     /// Momentum relaxation time τ = m/ξ \[s\] (∞ without drag).
     pub momentum_relaxation_time: f64,
-    /// Rms thermal speed per component √(kT/m) [m/s].
+    /// Rms thermal speed per component √(kT/m) \[m/s\].
     pub thermal_speed: f64,
     /// Rayleigh time T_R \[s\].
     pub rayleigh_time: f64,
@@ -229,7 +229,7 @@ pub struct TimeStepReport {
     pub wall: Option<ContactScales>,
     /// Shortest Hertz contact time of the two contact types \[s\].
     pub hertz_contact_time: f64,
-    /// Largest contact frequency (normal or tangential, pair or wall) [rad/s].
+    /// Largest contact frequency (normal or tangential, pair or wall) \[rad/s\].
     pub omega_max: f64,
     /// 2/ω_max \[s\].
     pub two_over_omega: f64,

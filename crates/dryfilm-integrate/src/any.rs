@@ -40,7 +40,7 @@ impl Scheme {
         }
     }
 
-    /// Order of accuracy of the deterministic part (positions at fixed time) [-].
+    /// Order of accuracy of the deterministic part (positions at fixed time) \[-\].
     pub const fn order(self) -> u32 {
         match self {
             Scheme::ExplicitEuler | Scheme::SemiImplicitEuler | Scheme::Overdamped => 1,

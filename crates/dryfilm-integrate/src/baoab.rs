@@ -52,7 +52,7 @@ impl Default for Baoab {
     }
 }
 
-/// Coefficients of the exact OU step over `h` for friction `xi` [kg/s] on
+/// Coefficients of the exact OU step over `h` for friction `xi` \[kg/s\] on
 /// inertia `m` \[kg\] at noise temperature `kt` \[J\]: (c, σ) with c = exp(−ξh/m)
 /// and σ = √((1 − c²) kT/m), computed with expm1 for accuracy at small ξh/m.
 #[inline(always)]

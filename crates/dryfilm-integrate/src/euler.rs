@@ -21,7 +21,7 @@ impl EulerStep {
     }
 
     /// Velocity increment h·(F − ξv + R)/m, with the Brownian impulse
-    /// h·R = √(2ξkT h)·N (per-component variance of R: 2ξkT/h) [m/s].
+    /// h·R = √(2ξkT h)·N (per-component variance of R: 2ξkT/h) \[m/s\].
     #[inline(always)]
     fn dv(&self, b: &Body, v: Vec3) -> Vec3 {
         let xi = self.l.xi(b.radius);
@@ -32,7 +32,7 @@ impl EulerStep {
         imp / b.mass
     }
 
-    /// Angular velocity increment h·(T − ζω + R_ω)/I [rad/s].
+    /// Angular velocity increment h·(T − ζω + R_ω)/I \[rad/s\].
     #[inline(always)]
     fn dw(&self, b: &Body, w: Vec3) -> Vec3 {
         let zeta = self.l.zeta(b.radius);

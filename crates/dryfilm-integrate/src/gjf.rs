@@ -60,9 +60,9 @@ impl Gjf {
         Ok(Self::new(l))
     }
 
-    /// The half-step velocity u_{−1/2} [m/s] that makes a GJF run start
+    /// The half-step velocity u_{−1/2} \[m/s\] that makes a GJF run start
     /// consistently (to second order, ignoring noise) from the on-site
-    /// velocity `v0` [m/s] under the systematic force `f0` \[N\] for a sphere of
+    /// velocity `v0` \[m/s\] under the systematic force `f0` \[N\] for a sphere of
     /// mass `mass` \[kg\] and radius `radius` \[m\] at time step `dt` \[s\]:
     /// u_{−1/2} = (√b/a)(v0 − dt f0/(2m)). `None` when the inputs are invalid
     /// or a ≤ 0 (dt ≥ 2m/ξ, where on-site and half-step velocities decouple).
@@ -86,7 +86,7 @@ impl Default for Gjf {
     }
 }
 
-/// (a, √b) of GJF for friction `xi` [kg/s], inertia `m` \[kg\] and step `h` \[s\].
+/// (a, √b) of GJF for friction `xi` \[kg/s\], inertia `m` \[kg\] and step `h` \[s\].
 #[inline(always)]
 pub(crate) fn gjf_coefficients(xi: f64, m: f64, h: f64) -> (f64, f64) {
     let g = 0.5 * xi * h / m;

@@ -12,7 +12,7 @@ use dryfilm_core::{Result, Solvent};
 ///   the matching rotational noise (when `brownian`). Off in the paper.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Langevin {
-    /// The liquid: viscosity μ [Pa s] and temperature T \[K\].
+    /// The liquid: viscosity μ \[Pa s\] and temperature T \[K\].
     pub solvent: Solvent,
     /// Brownian noise on.
     pub brownian: bool,
@@ -51,7 +51,7 @@ impl Langevin {
         Self { brownian: false, ..self }
     }
 
-    /// Checks the settings: the solvent's viscosity [Pa s] and temperature \[K\]
+    /// Checks the settings: the solvent's viscosity \[Pa s\] and temperature \[K\]
     /// must be > 0 and finite when drag or noise is on, and noise requires
     /// drag (without drag the fluctuation–dissipation balance is broken and
     /// the noise amplitude √(2ξkT) would be zero anyway).
@@ -70,7 +70,7 @@ impl Langevin {
     }
 
     /// Translational drag coefficient in use for a sphere of radius `r` \[m\]:
-    /// 6πμr when `drag`, else 0 [kg/s].
+    /// 6πμr when `drag`, else 0 \[kg/s\].
     #[inline]
     pub fn xi(&self, r: f64) -> f64 {
         if self.drag {
@@ -81,7 +81,7 @@ impl Langevin {
     }
 
     /// Rotational drag coefficient in use for a sphere of radius `r` \[m\]:
-    /// 8πμr³ when `drag` and `rotational`, else 0 [N m s].
+    /// 8πμr³ when `drag` and `rotational`, else 0 \[N m s\].
     #[inline]
     pub fn zeta(&self, r: f64) -> f64 {
         if self.drag && self.rotational {

@@ -88,7 +88,7 @@ pub struct StepContext {
     /// Index n of the step being taken (state n → n+1), 0 for the first step.
     /// Part of the noise counter; consecutive steps must pass n, n+1, …
     pub step: u64,
-    /// Seed of the Brownian noise [-].
+    /// Seed of the Brownian noise \[-\].
     pub seed: u64,
     /// Use the ambient rayon pool for the per-particle loop.
     pub parallel: bool,
@@ -119,11 +119,11 @@ pub trait Integrator: Send + Sync {
     /// Short name, e.g. `"baoab"` (the same as [`Scheme::name`] for built-ins).
     fn name(&self) -> &'static str;
 
-    /// Phase 1 of a step, with the systematic forces \[N\] and torques [N m]
+    /// Phase 1 of a step, with the systematic forces \[N\] and torques \[N m\]
     /// at the current state.
     fn advance(&mut self, k: KinematicsMut<'_>, force: &[Vec3], torque: &[Vec3], ctx: &StepContext);
 
-    /// Phase 2 of a step, with the systematic forces \[N\] and torques [N m]
+    /// Phase 2 of a step, with the systematic forces \[N\] and torques \[N m\]
     /// recomputed at the state `advance` produced.
     fn finish(&mut self, k: KinematicsMut<'_>, force: &[Vec3], torque: &[Vec3], ctx: &StepContext);
 

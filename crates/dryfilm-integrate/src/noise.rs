@@ -48,7 +48,7 @@ pub fn key(seed: u64, id: ParticleId, step: u64, stream: u32) -> u64 {
     mix64(k ^ step)
 }
 
-/// Uniform number in (0, 1) from the `j`-th output of the key's stream [-].
+/// Uniform number in (0, 1) from the `j`-th output of the key's stream \[-\].
 #[inline(always)]
 pub fn uniform_from_key(key: u64, j: u64) -> f64 {
     let z = mix64(key.wrapping_add(j.wrapping_add(1).wrapping_mul(PHI)));
@@ -56,7 +56,7 @@ pub fn uniform_from_key(key: u64, j: u64) -> f64 {
 }
 
 /// Uniform number in (0, 1) for the counter `(seed, id, step, stream)`,
-/// component `j` (0..=3 are the ones [`gaussian3`] uses) [-].
+/// component `j` (0..=3 are the ones [`gaussian3`] uses) \[-\].
 #[inline]
 pub fn uniform(seed: u64, id: ParticleId, step: u64, stream: u32, j: u64) -> f64 {
     uniform_from_key(key(seed, id, step, stream), j)
@@ -92,7 +92,7 @@ impl rand::RngCore for CounterStream {
 }
 
 /// Three independent standard normal numbers (mean 0, variance 1 each) for
-/// the counter `(seed, particle id, step, stream)` [-].
+/// the counter `(seed, particle id, step, stream)` \[-\].
 ///
 /// The Marsaglia–Tsang ziggurat (rand_distr's `StandardNormal`) draws from
 /// the key's SplitMix64 stream z_1, z_2, …; its rare rejections consume

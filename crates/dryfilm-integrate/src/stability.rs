@@ -22,7 +22,7 @@ use crate::{Integrator, StepContext};
 use dryfilm_core::error::{check_non_negative, check_positive};
 use dryfilm_core::{KinematicsMut, Result, Vec3};
 
-/// Tolerance on the spectral radius for "stable" [-].
+/// Tolerance on the spectral radius for "stable" \[-\].
 pub const RADIUS_TOLERANCE: f64 = 1e-12;
 
 /// A one-dimensional damped harmonic probe for the stability analysis.
@@ -32,12 +32,12 @@ pub struct Oscillator {
     pub mass: f64,
     /// Radius r \[m\] (sets the Stokes drag through the integrator's thermostat).
     pub radius: f64,
-    /// Moment of inertia [kg m²] (unused by the translational probe; kept
+    /// Moment of inertia \[kg m²\] (unused by the translational probe; kept
     /// for integrators that need it).
     pub inertia: f64,
-    /// Spring stiffness k [N/m], > 0.
+    /// Spring stiffness k \[N/m\], > 0.
     pub stiffness: f64,
-    /// Dashpot coefficient c [kg/s] of the force −c v, ≥ 0.
+    /// Dashpot coefficient c \[kg/s\] of the force −c v, ≥ 0.
     pub damping: f64,
 }
 
@@ -52,13 +52,13 @@ impl Oscillator {
         Ok(Self { mass, radius, inertia, stiffness, damping })
     }
 
-    /// Undamped angular frequency √(k/m) [rad/s].
+    /// Undamped angular frequency √(k/m) \[rad/s\].
     pub fn omega(&self) -> f64 {
         (self.stiffness / self.mass).sqrt()
     }
 }
 
-/// One probe step from (x, v, f) [m, m/s, N]; returns the state after the step.
+/// One probe step from (x, v, f) \[m, m/s, N\]; returns the state after the step.
 fn probe_step<I: Integrator + Clone>(integ: &I, o: &Oscillator, ctx: &StepContext, s: [f64; 3]) -> [f64; 3] {
     let mut it = integ.clone();
     let mut pos = [Vec3::new(s[0], 0.0, 0.0)];
@@ -114,7 +114,7 @@ pub fn step_matrix<I: Integrator + Clone>(integ: &I, o: &Oscillator, dt: f64) ->
     m
 }
 
-/// Spectral radius of a 3×3 matrix [-] (NaN/∞ entries give ∞).
+/// Spectral radius of a 3×3 matrix \[-\] (NaN/∞ entries give ∞).
 pub fn spectral_radius(m: &[[f64; 3]; 3]) -> f64 {
     if m.iter().flatten().any(|x| !x.is_finite()) {
         return f64::INFINITY;

@@ -56,7 +56,7 @@ pub struct InterfaceRecord {
     pub time: f64,
     /// Film thickness h(time) \[m\] (`+∞` without interface).
     pub height: f64,
-    /// dh/dt at that time [m/s].
+    /// dh/dt at that time \[m/s\].
     pub velocity: f64,
     /// Free-form description of the law (e.g. `constant-rate h0=1.5e-7 m rate=0.01 m/s`).
     pub law: String,
@@ -100,7 +100,7 @@ pub struct Checkpoint<H, W> {
     pub diameter: f64,
     /// Systematic forces at this state \[N\], in storage order (empty: not stored, recompute).
     pub forces: Vec<Vec3>,
-    /// Systematic torques at this state [N m], in storage order (empty: not stored).
+    /// Systematic torques at this state \[N m\], in storage order (empty: not stored).
     pub torques: Vec<Vec3>,
     /// Opaque extra state by name (integrator memory, neighbour-list
     /// reference positions, scene text…), for whoever needs more.

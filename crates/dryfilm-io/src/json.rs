@@ -54,25 +54,25 @@ pub struct LayerSummary {
     pub layer: usize,
     /// Spheres in the layer.
     pub count: usize,
-    /// Coverage Σ 2√3 r² / A [-].
+    /// Coverage Σ 2√3 r² / A \[-\].
     #[serde(with = "nan_as_null")]
     pub coverage: f64,
-    /// Voronoi IOF [-].
+    /// Voronoi IOF \[-\].
     #[serde(with = "nan_as_null")]
     pub iof: f64,
-    /// Delaunay IOF [-].
+    /// Delaunay IOF \[-\].
     #[serde(with = "nan_as_null")]
     pub delaunay_iof: f64,
-    /// |⟨ψ6⟩| [-].
+    /// |⟨ψ6⟩| \[-\].
     #[serde(with = "nan_as_null")]
     pub psi6_global: f64,
-    /// ⟨|ψ6|⟩ [-].
+    /// ⟨|ψ6|⟩ \[-\].
     #[serde(with = "nan_as_null")]
     pub psi6_mean: f64,
-    /// Voronoi entropy [-].
+    /// Voronoi entropy \[-\].
     #[serde(with = "nan_as_null")]
     pub entropy: f64,
-    /// Mean Voronoi coordination [-].
+    /// Mean Voronoi coordination \[-\].
     #[serde(with = "nan_as_null")]
     pub mean_coordination: f64,
 }
@@ -91,7 +91,7 @@ pub struct FilmSummary {
     /// Film thickness \[m\] (`null` without interface).
     #[serde(with = "nan_as_null")]
     pub h_m: f64,
-    /// h/d [-].
+    /// h/d \[-\].
     #[serde(with = "nan_as_null")]
     pub h_over_d: f64,
     /// Reference diameter d \[m\].
@@ -101,13 +101,13 @@ pub struct FilmSummary {
     pub n_total: usize,
     /// Spheres in no layer.
     pub n_suspended: usize,
-    /// Fraction of spheres in layer 1 [-].
+    /// Fraction of spheres in layer 1 \[-\].
     #[serde(with = "nan_as_null")]
     pub fraction_on_substrate: f64,
     /// Translational kinetic temperature \[K\].
     #[serde(with = "nan_as_null")]
     pub kinetic_temperature_k: f64,
-    /// Largest overlap / radius [-].
+    /// Largest overlap / radius \[-\].
     #[serde(with = "nan_as_null")]
     pub max_overlap_ratio: f64,
     /// Per-layer metrics, layer 1 first.

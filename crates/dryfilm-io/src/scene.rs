@@ -177,12 +177,12 @@ pub struct MaterialsSection {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MaterialSpec {
-    /// Density ρ [kg/m³], > 0 (default 2200, silica).
+    /// Density ρ \[kg/m³\], > 0 (default 2200, silica).
     pub density_kg_per_m3: f64,
     /// Young's modulus E \[GPa\], > 0 (default 73).
     #[serde(rename = "youngs_modulus_GPa")]
     pub youngs_modulus_gpa: f64,
-    /// Poisson's ratio ν [-], in (−1, 0.5) (default 0.17).
+    /// Poisson's ratio ν \[-\], in (−1, 0.5) (default 0.17).
     pub poisson_ratio: f64,
 }
 
@@ -203,10 +203,10 @@ impl MaterialSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SolventSection {
-    /// Dynamic viscosity μ [Pa s], > 0 (default 1.0e-3).
+    /// Dynamic viscosity μ \[Pa s\], > 0 (default 1.0e-3).
     #[serde(rename = "viscosity_Pa_s")]
     pub viscosity_pa_s: f64,
-    /// Temperature [°C], > −273.15 (default 20).
+    /// Temperature \[°C\], > −273.15 (default 20).
     #[serde(rename = "temperature_C")]
     pub temperature_c: f64,
 }
@@ -250,13 +250,13 @@ pub enum TangentialModel {
 pub struct ContactSection {
     /// Switch (default true).
     pub enabled: bool,
-    /// Restitution coefficient of sphere–sphere impacts e [-], in (0, 1] (default 0.5, assumed).
+    /// Restitution coefficient of sphere–sphere impacts e \[-\], in (0, 1] (default 0.5, assumed).
     pub restitution: f64,
-    /// Restitution coefficient of sphere–substrate impacts [-], in (0, 1] (default 0.5, assumed).
+    /// Restitution coefficient of sphere–substrate impacts \[-\], in (0, 1] (default 0.5, assumed).
     pub restitution_substrate: f64,
-    /// Friction coefficient sphere–sphere μ [-], ≥ 0 (default 0.2, the paper).
+    /// Friction coefficient sphere–sphere μ \[-\], ≥ 0 (default 0.2, the paper).
     pub friction_sphere: f64,
-    /// Friction coefficient sphere–substrate [-], ≥ 0 (default 0.02, the paper).
+    /// Friction coefficient sphere–substrate \[-\], ≥ 0 (default 0.02, the paper).
     pub friction_substrate: f64,
     /// Tangential spring model (default `energy-conserving`).
     pub tangential: TangentialModel,
@@ -298,12 +298,12 @@ pub struct DlvoSection {
     /// Substrate zeta potential \[mV\], |ζ| ≤ 1000 (default −50, assumed).
     #[serde(rename = "substrate_zeta_mV")]
     pub substrate_zeta_mv: f64,
-    /// Salt concentration [mol/L], in (0, 10] (default 1e-3, assumed).
+    /// Salt concentration \[mol/L\], in (0, 10] (default 1e-3, assumed).
     #[serde(rename = "electrolyte_mol_per_L")]
     pub electrolyte_mol_per_l: f64,
-    /// Ionic valency Z of the symmetric electrolyte [-], in 1..=10 (default 1).
+    /// Ionic valency Z of the symmetric electrolyte \[-\], in 1..=10 (default 1).
     pub valency: u32,
-    /// Relative permittivity ε_r [-], ≥ 1 (default 80.2, assumed).
+    /// Relative permittivity ε_r \[-\], ≥ 1 (default 80.2, assumed).
     pub relative_permittivity: f64,
     /// Sphere–solvent–sphere Hamaker constant A \[J\], |A| ≤ 1e-16 (default 0.8e-20, assumed).
     #[serde(rename = "hamaker_J")]
@@ -315,7 +315,7 @@ pub struct DlvoSection {
     pub h_min_nm: f64,
     /// Van der Waals expression (default `small-gap`).
     pub vdw_form: VdwForm,
-    /// Cutoff tolerance relative to each law's contact force [-], in (0, 1) (default 1e-3).
+    /// Cutoff tolerance relative to each law's contact force \[-\], in (0, 1) (default 1e-3).
     pub tolerance: f64,
 }
 
@@ -376,10 +376,10 @@ pub enum LateralLaw {
 pub struct CapillarySection {
     /// Switch for both capillary forces (default true).
     pub enabled: bool,
-    /// Surface tension γ [mN/m], > 0 (default 72.75, water at 20 °C, assumed).
+    /// Surface tension γ \[mN/m\], > 0 (default 72.75, water at 20 °C, assumed).
     #[serde(rename = "surface_tension_mN_per_m")]
     pub surface_tension_mn_per_m: f64,
-    /// Contact angle θ \[deg\], in [0, 180] (default 60, the paper).
+    /// Contact angle θ \[deg\], in \[0, 180\] (default 60, the paper).
     pub contact_angle_deg: f64,
     /// Vertical capillary force on (default true).
     pub vertical: bool,
@@ -413,7 +413,7 @@ impl Default for CapillarySection {
 }
 
 impl CapillarySection {
-    /// Surface tension [N/m].
+    /// Surface tension \[N/m\].
     pub fn surface_tension(&self) -> f64 {
         mn_per_m(self.surface_tension_mn_per_m)
     }
@@ -421,7 +421,7 @@ impl CapillarySection {
     pub fn contact_angle(&self) -> f64 {
         self.contact_angle_deg.to_radians()
     }
-    /// Inverse capillary length q [1/m].
+    /// Inverse capillary length q \[1/m\].
     pub fn inverse_capillary_length(&self) -> f64 {
         1e3 / self.capillary_length_mm
     }
@@ -536,7 +536,7 @@ pub struct InterfaceSection {
 pub struct ConstantRate {
     /// Initial film thickness h0 \[nm\], > 0.
     pub h0_nm: f64,
-    /// Evaporation rate v_e [mm/s], ≥ 0.
+    /// Evaporation rate v_e \[mm/s\], ≥ 0.
     pub rate_mm_per_s: f64,
 }
 
@@ -557,7 +557,7 @@ pub struct RunSection {
     /// Simulated time to stop at \[µs\], > 0.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub end_time_us: Option<f64>,
-    /// Stop when h/d falls to this value or below [-], ≥ 0.
+    /// Stop when h/d falls to this value or below \[-\], ≥ 0.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stop_at_h_over_d: Option<f64>,
     /// Worker threads (1 = serial, 0 = all cores; results do not depend on it). Default 1.

@@ -25,7 +25,7 @@ pub struct Snapshot<'a> {
     pub particles: &'a Particles,
     /// The box.
     pub domain: &'a Domain,
-    /// Largest overlap / smaller radius over all contacts [-] (NaN when unknown).
+    /// Largest overlap / smaller radius over all contacts \[-\] (NaN when unknown).
     pub max_overlap_ratio: f64,
     /// Number of sphere–sphere contacts (`None` when unknown).
     pub contacts: Option<usize>,
@@ -68,7 +68,7 @@ impl<'a> Snapshot<'a> {
         self
     }
 
-    /// Film thickness over reference diameter, h/d [-].
+    /// Film thickness over reference diameter, h/d \[-\].
     pub fn h_over_d(&self) -> f64 {
         self.height / self.diameter
     }

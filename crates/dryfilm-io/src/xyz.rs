@@ -28,7 +28,7 @@
 //!   unless [`XyzOptions::species_names`] says otherwise), `pos` (centre),
 //!   `radius`, `id` (stable particle id), then optionally `velo` (velocity,
 //!   the spec's name, which OVITO maps to *Velocity*) and `omega` (angular
-//!   velocity [rad/s]).
+//!   velocity \[rad/s\]).
 //! * Length unit: Å by default ([`LengthUnit`]), the customary unit of OVITO
 //!   and ASE; nm or m on request. Positions, radii, the lattice and h are in
 //!   that unit, velocities in unit/s. The unit is written into the header
@@ -129,7 +129,7 @@ pub struct XyzOptions {
     pub unit: LengthUnit,
     /// Write the `velo` columns (velocity in unit/s). Default true.
     pub velocities: bool,
-    /// Write the `omega` columns (angular velocity [rad/s]). Default false.
+    /// Write the `omega` columns (angular velocity \[rad/s\]). Default false.
     pub angular_velocities: bool,
     /// Name of species 0, 1, … (simple strings: no whitespace, quotes, `=`
     /// or `,`). Empty (default): chemical symbols from Si on, so that ASE
@@ -385,9 +385,9 @@ pub struct XyzFrame {
     pub radius: Option<Vec<f64>>,
     /// Stable ids (`id` column).
     pub id: Option<Vec<u32>>,
-    /// Velocities [m/s] (`velo` or `vel` column).
+    /// Velocities \[m/s\] (`velo` or `vel` column).
     pub vel: Option<Vec<Vec3>>,
-    /// Angular velocities [rad/s] (`omega` column).
+    /// Angular velocities \[rad/s\] (`omega` column).
     pub omega: Option<Vec<Vec3>>,
     /// Other columns, uninterpreted.
     pub extra: Vec<ExtraProperty>,

@@ -6,9 +6,9 @@ use dryfilm_core::{Body, BodyForce, BodyOut, Environment, Vec3};
 /// centrifugation, an applied field).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum UniformForce {
-    /// A force [N] on each sphere.
+    /// A force \[N\] on each sphere.
     Force(Vec3),
-    /// An acceleration [m/s²]: force m·g on each sphere (potential −m g·x).
+    /// An acceleration \[m/s²\]: force m·g on each sphere (potential −m g·x).
     Acceleration(Vec3),
 }
 

@@ -7,26 +7,26 @@ use dryfilm_core::{Domain, InterfaceState, Particles, Result};
 pub struct Frame<'a> {
     /// Steps taken so far.
     pub step: u64,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub time: f64,
-    /// Time step [s].
+    /// Time step \[s\].
     pub dt: f64,
-    /// The gas–liquid interface (height h [m], dh/dt [m/s]).
+    /// The gas–liquid interface (height h \[m\], dh/dt \[m/s\]).
     pub interface: InterfaceState,
-    /// Reference sphere diameter d [m] (mean diameter) used for h/d.
+    /// Reference sphere diameter d \[m\] (mean diameter) used for h/d.
     pub diameter: f64,
     /// The particles (storage order; use ids to follow one).
     pub particles: &'a Particles,
     /// The box.
     pub domain: &'a Domain,
-    /// Largest sphere–sphere or sphere–substrate overlap divided by the smaller radius [-].
+    /// Largest sphere–sphere or sphere–substrate overlap divided by the smaller radius \[-\].
     pub max_overlap_ratio: f64,
     /// Number of sphere–sphere contacts (gap < 0).
     pub contacts: usize,
 }
 
 impl Frame<'_> {
-    /// Film thickness over sphere diameter, h/d [-] (the paper's abscissa).
+    /// Film thickness over sphere diameter, h/d \[-\] (the paper's abscissa).
     pub fn h_over_d(&self) -> f64 {
         self.interface.height / self.diameter
     }

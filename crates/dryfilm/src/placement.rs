@@ -19,11 +19,11 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 /// lattice spacing uses the largest radius.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FilmPacking {
-    /// Radii of the spheres to place [m] (one entry per sphere).
+    /// Radii of the spheres to place \[m\] (one entry per sphere).
     pub radii: Vec<f64>,
-    /// Film thickness h0 [m]: centres lie in `[r, h0 − r]`.
+    /// Film thickness h0 \[m\]: centres lie in `[r, h0 − r]`.
     pub thickness: f64,
-    /// Smallest allowed surface gap between spheres and to the slab faces [m].
+    /// Smallest allowed surface gap between spheres and to the slab faces \[m\].
     pub clearance: f64,
     /// Hard-sphere Monte Carlo sweeps (trial moves per sphere).
     pub sweeps: usize,
@@ -32,7 +32,7 @@ pub struct FilmPacking {
 }
 
 impl FilmPacking {
-    /// `n` equal spheres of radius `radius` [m] in a film of thickness `thickness` [m];
+    /// `n` equal spheres of radius `radius` \[m\] in a film of thickness `thickness` \[m\];
     /// defaults: no clearance, 500 sweeps, seed 0.
     pub fn monodisperse(n: usize, radius: f64, thickness: f64) -> Self {
         Self { radii: vec![radius; n], thickness, clearance: 0.0, sweeps: 500, seed: 0 }
@@ -47,19 +47,19 @@ impl FilmPacking {
         self.sweeps = sweeps;
         self
     }
-    /// Sets the clearance [m].
+    /// Sets the clearance \[m\].
     pub fn clearance(mut self, clearance: f64) -> Self {
         self.clearance = clearance;
         self
     }
 
-    /// Volume fraction N·V_sphere / (Lx Ly h0) of this request in `domain` [-].
+    /// Volume fraction N·V_sphere / (Lx Ly h0) of this request in `domain` \[-\].
     pub fn volume_fraction(&self, domain: &Domain) -> f64 {
         self.radii.iter().map(|&r| dryfilm_core::units::sphere_volume(r)).sum::<f64>()
             / (domain.area() * self.thickness)
     }
 
-    /// Centres of the placed spheres [m], in the order of `radii`.
+    /// Centres of the placed spheres \[m\], in the order of `radii`.
     pub fn positions(&self, domain: &Domain) -> Result<Vec<Vec3>> {
         check_positive("film thickness [m]", self.thickness)?;
         check_non_negative("clearance [m]", self.clearance)?;

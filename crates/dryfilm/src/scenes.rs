@@ -146,7 +146,7 @@ pub fn recommended_bilayer() -> SceneFile {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BuildOptions {
     /// Visibility-list rebuild threshold δ_β / r of the lateral capillary
-    /// force [-], ≥ 0 ([`LateralCapillary::with_rebuild_threshold`]): 0 (the
+    /// force \[-\], ≥ 0 ([`LateralCapillary::with_rebuild_threshold`]): 0 (the
     /// default) searches the screening afresh at every step;
     /// [`dryfilm_capillary::RECOMMENDED_REBUILD_THRESHOLD`] reuses it until
     /// a protruding sphere has moved by that fraction of a radius (much
@@ -391,7 +391,7 @@ pub fn restore_options(scene: &SceneFile, c: &FilmCheckpoint, opts: &BuildOption
 pub struct StopRule {
     /// End time \[s\].
     pub end_time: Option<f64>,
-    /// h/d to stop at [-].
+    /// h/d to stop at \[-\].
     pub h_over_d: Option<f64>,
 }
 
@@ -402,7 +402,7 @@ impl StopRule {
     }
 
     /// True when a run at `time` \[s\] with step `dt` \[s\] and film thickness
-    /// ratio `h_over_d` [-] is done (the step closest to the end time from
+    /// ratio `h_over_d` \[-\] is done (the step closest to the end time from
     /// below or on it ends the run, as in [`Simulation::run_to_time`]).
     pub fn reached(&self, time: f64, dt: f64, h_over_d: f64) -> bool {
         self.end_time.is_some_and(|t| time + 0.5 * dt >= t || dt == 0.0) || self.h_over_d.is_some_and(|x| h_over_d <= x)

@@ -142,7 +142,7 @@ impl<P, W, B, M, I> Scene<P, W, B, M, I> {
         self.common.interface = Box::new(law);
         self
     }
-    /// Time step [s] (≥ 0; 0 leaves the state unchanged).
+    /// Time step \[s\] (≥ 0; 0 leaves the state unchanged).
     pub fn dt(mut self, dt: f64) -> Self {
         self.common.dt = dt;
         self
@@ -157,7 +157,7 @@ impl<P, W, B, M, I> Scene<P, W, B, M, I> {
         self.common.threads = threads;
         self
     }
-    /// Verlet skin [m] (default: 10 % of the mean diameter).
+    /// Verlet skin \[m\] (default: 10 % of the mean diameter).
     pub fn skin(mut self, skin: f64) -> Self {
         self.common.skin = Some(skin);
         self
@@ -167,7 +167,7 @@ impl<P, W, B, M, I> Scene<P, W, B, M, I> {
         self.common.max_overlap_ratio = ratio;
         self
     }
-    /// Reference diameter d [m] for h/d (default: mean diameter).
+    /// Reference diameter d \[m\] for h/d (default: mean diameter).
     pub fn diameter(mut self, d: f64) -> Self {
         self.common.diameter = Some(d);
         self
@@ -253,7 +253,7 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Scene<P,
 /// Per-step diagnostics.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct StepStats {
-    /// Largest overlap / smaller radius over sphere pairs and the substrate [-].
+    /// Largest overlap / smaller radius over sphere pairs and the substrate \[-\].
     pub max_overlap_ratio: f64,
     /// Stable id of a sphere in the most overlapping contact.
     pub worst_particle: Option<u32>,
@@ -316,7 +316,7 @@ pub struct Simulation<P: PairForce, W: WallForce, B, M, I> {
 pub struct RunSummary {
     /// Steps taken in this run.
     pub steps: u64,
-    /// Simulated time at the end [s].
+    /// Simulated time at the end \[s\].
     pub time: f64,
 }
 
@@ -333,11 +333,11 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
     pub fn step_count(&self) -> u64 {
         self.step
     }
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub fn time(&self) -> f64 {
         self.time
     }
-    /// Time step [s].
+    /// Time step \[s\].
     pub fn dt(&self) -> f64 {
         self.dt
     }
@@ -349,15 +349,15 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
     pub fn interface_state(&self) -> InterfaceState {
         self.interface.state(self.time)
     }
-    /// Film thickness over reference diameter, h/d [-].
+    /// Film thickness over reference diameter, h/d \[-\].
     pub fn h_over_d(&self) -> f64 {
         self.interface.height(self.time) / self.diameter
     }
-    /// Systematic forces on each sphere at the current state [N] (drag and noise excluded).
+    /// Systematic forces on each sphere at the current state \[N\] (drag and noise excluded).
     pub fn forces(&self) -> &[Vec3] {
         &self.force
     }
-    /// Systematic torques on each sphere at the current state [N m].
+    /// Systematic torques on each sphere at the current state \[N m\].
     pub fn torques(&self) -> &[Vec3] {
         &self.torque
     }
@@ -498,7 +498,7 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
         self.run_until(|f| f.step >= end)
     }
 
-    /// Runs until the simulated time reaches `t` [s].
+    /// Runs until the simulated time reaches `t` \[s\].
     pub fn run_to_time(&mut self, t: f64) -> Result<RunSummary> {
         // Stop at the step whose time is closest to t from below or on it.
         let dt = self.dt;

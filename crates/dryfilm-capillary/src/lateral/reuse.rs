@@ -8,7 +8,7 @@ use crate::bessel::k0_k1;
 use dryfilm_core::{SystemView, Vec3};
 
 /// One directed visibility found by a fresh search: sphere `i` sees `j`
-/// with the one-sided ratio `beta`; separation x_j − x_i = (dx, dy) [m].
+/// with the one-sided ratio `beta`; separation x_j − x_i = (dx, dy) \[m\].
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Directed {
     pub i: u32,
@@ -29,7 +29,7 @@ pub(super) struct Link {
     pub beta_b: f64,
     pub dx: f64,
     pub dy: f64,
-    /// Contact distance r_a + r_b [m].
+    /// Contact distance r_a + r_b \[m\].
     pub lc: f64,
 }
 
@@ -45,12 +45,12 @@ pub(super) struct VisCache {
     ids: Vec<u32>,
     radius: Vec<f64>,
     protr: Vec<bool>,
-    /// Horizontal positions at the build [m].
+    /// Horizontal positions at the build \[m\].
     reference: Vec<[f64; 2]>,
-    /// Horizontal displacement since the build, minimum image [m]
+    /// Horizontal displacement since the build, minimum image \[m\]
     /// (filled for protruding spheres by [`reusable`](Self::reusable)).
     disp: Vec<[f64; 2]>,
-    /// Squared rebuild threshold (δ_β r_min)² [m²].
+    /// Squared rebuild threshold (δ_β r_min)² \[m²\].
     threshold2: f64,
     /// Directed visibilities of the fresh search being recorded (scratch).
     pub directed: Vec<Directed>,
@@ -115,7 +115,7 @@ impl VisCache {
     }
 
     /// Turns the recorded directed visibilities into the pair list and
-    /// stores the reference state. `delta` is δ_β/r [-] (> 0); the
+    /// stores the reference state. `delta` is δ_β/r \[-\] (> 0); the
     /// threshold is δ_β times the smallest protruding radius.
     pub fn build(&mut self, sys: &SystemView<'_>, protr: &[bool], symmetric: bool, delta: f64) {
         let p = sys.particles;
@@ -180,7 +180,7 @@ impl VisCache {
     }
 
     /// Adds the forces of the cached pairs at the current charges `charge`
-    /// [m] and displacements; `two_pi_gamma` = 2πγ [N/m].
+    /// \[m\] and displacements; `two_pi_gamma` = 2πγ \[N/m\].
     pub fn evaluate(&self, charge: &[f64], law: LateralLaw, two_pi_gamma: f64, force: &mut [Vec3]) {
         match law {
             // g(L̂)/L̂ = 1/L̂², L̂ = max(L, lc)

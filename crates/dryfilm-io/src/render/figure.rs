@@ -27,7 +27,7 @@ impl Rgba {
     pub const fn with_alpha(self, a: u8) -> Self {
         Rgba(self.0, self.1, self.2, a)
     }
-    /// The colour scaled towards black by `f` in [0, 1] (1 = unchanged).
+    /// The colour scaled towards black by `f` in \[0, 1\] (1 = unchanged).
     pub fn darker(self, f: f32) -> Self {
         let s = |c: u8| (c as f32 * f).round().clamp(0.0, 255.0) as u8;
         Rgba(s(self.0), s(self.1), s(self.2), self.3)

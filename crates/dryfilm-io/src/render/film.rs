@@ -147,7 +147,7 @@ fn wrap1(x: f64, l: f64) -> f64 {
     }
 }
 
-/// Offsets of the periodic images of an interval [c − r, c + r] that meet [0, l].
+/// Offsets of the periodic images of an interval \[c − r, c + r\] that meet \[0, l\].
 fn images(c: f64, r: f64, l: f64) -> Vec<f64> {
     let mut v = vec![0.0];
     if c - r < 0.0 {

@@ -40,7 +40,7 @@ pub const PALETTE: [Rgba; 10] = [
     Rgba::rgb(0x17, 0xbe, 0xcf),
 ];
 
-/// The viridis colour map at `t` in [0, 1] (clamped; NaN gives grey).
+/// The viridis colour map at `t` in \[0, 1\] (clamped; NaN gives grey).
 pub fn viridis(t: f64) -> Rgba {
     const STOPS: [(f64, [u8; 3]); 9] = [
         (0.0, [68, 1, 84]),

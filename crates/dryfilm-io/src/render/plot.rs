@@ -316,7 +316,7 @@ impl LinePlot {
     }
 }
 
-/// Tick positions: 1, 2 or 5 × 10^k steps covering [lo, hi], about `target` of them.
+/// Tick positions: 1, 2 or 5 × 10^k steps covering \[lo, hi\], about `target` of them.
 fn nice_ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
     if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
         return vec![lo];

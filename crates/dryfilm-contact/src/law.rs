@@ -224,72 +224,6 @@ impl HertzMindlin {
             },
         }
     }
-
-    /// Switches the no-attraction clamp of the total normal force (default on).
-    pub fn with_no_attraction(mut self, on: bool) -> Self {
-        self.p.no_attraction = on;
-        self
-    }
-
-    /// Chooses the tangential spring variant (default [`TangentialModel::EnergyConserving`]).
-    pub fn with_tangential_model(mut self, model: TangentialModel) -> Self {
-        self.p.tangential = model;
-        self
-    }
-
-    /// The tangential spring variant.
-    pub fn tangential_model(&self) -> TangentialModel {
-        self.p.tangential
-    }
-
-    /// Whether the total normal force is clamped at zero.
-    pub fn no_attraction(&self) -> bool {
-        self.p.no_attraction
-    }
-    /// Effective Young's modulus E* \[Pa\].
-    pub fn effective_modulus(&self) -> f64 {
-        self.p.e_eff
-    }
-    /// Effective shear modulus G* \[Pa\].
-    pub fn effective_shear_modulus(&self) -> f64 {
-        self.p.g_eff
-    }
-    /// Coefficient of restitution e \[-\].
-    pub fn restitution(&self) -> f64 {
-        self.p.restitution
-    }
-    /// Damping ratio β = −ln e/√(ln²e + π²) \[-\].
-    pub fn damping_ratio(&self) -> f64 {
-        self.p.beta
-    }
-    /// Friction coefficient μ \[-\].
-    pub fn friction(&self) -> f64 {
-        self.p.friction
-    }
-    /// Elastic contact time \[s\] at impact speed `v` \[m/s\] for effective mass
-    /// \[kg\] and radius \[m\] (see [`formulas::hertz_contact_time`]).
-    pub fn contact_time(&self, m_eff: f64, r_eff: f64, v: f64) -> f64 {
-        formulas::hertz_contact_time(m_eff, r_eff, self.p.e_eff, v)
-    }
-    /// Elastic peak overlap \[m\] at impact speed `v` \[m/s\] (see [`formulas::hertz_peak_overlap`]).
-    pub fn peak_overlap(&self, m_eff: f64, r_eff: f64, v: f64) -> f64 {
-        formulas::hertz_peak_overlap(m_eff, r_eff, self.p.e_eff, v)
-    }
-    /// Normal stiffness S_n = 2 E* √(R* δ) \[N/m\] at overlap δ \[m\].
-    pub fn normal_stiffness(&self, r_eff: f64, overlap: f64) -> f64 {
-        formulas::hertz_normal_stiffness(self.p.e_eff, r_eff, overlap)
-    }
-    /// Tangential stiffness k_t = 8 G* √(R* δ) \[N/m\] at overlap δ \[m\].
-    pub fn tangential_stiffness(&self, r_eff: f64, overlap: f64) -> f64 {
-        formulas::mindlin_tangential_stiffness(self.p.g_eff, r_eff, overlap)
-    }
-}
-
-impl Default for HertzMindlin {
-    /// [`HertzMindlin::paper`].
-    fn default() -> Self {
-        Self::paper()
-    }
 }
 
 impl PairForce for HertzMindlin {
@@ -375,73 +309,82 @@ impl HertzMindlinWall {
         self.p.friction = mu;
         self
     }
-
-    /// Switches the no-attraction clamp of the total normal force (default on).
-    pub fn with_no_attraction(mut self, on: bool) -> Self {
-        self.p.no_attraction = on;
-        self
-    }
-
-    /// Chooses the tangential spring variant (default [`TangentialModel::EnergyConserving`]).
-    pub fn with_tangential_model(mut self, model: TangentialModel) -> Self {
-        self.p.tangential = model;
-        self
-    }
-
-    /// The tangential spring variant.
-    pub fn tangential_model(&self) -> TangentialModel {
-        self.p.tangential
-    }
-
-    /// Whether the total normal force is clamped at zero.
-    pub fn no_attraction(&self) -> bool {
-        self.p.no_attraction
-    }
-    /// Effective Young's modulus E* \[Pa\].
-    pub fn effective_modulus(&self) -> f64 {
-        self.p.e_eff
-    }
-    /// Effective shear modulus G* \[Pa\].
-    pub fn effective_shear_modulus(&self) -> f64 {
-        self.p.g_eff
-    }
-    /// Coefficient of restitution e \[-\].
-    pub fn restitution(&self) -> f64 {
-        self.p.restitution
-    }
-    /// Damping ratio β \[-\].
-    pub fn damping_ratio(&self) -> f64 {
-        self.p.beta
-    }
-    /// Friction coefficient μ \[-\].
-    pub fn friction(&self) -> f64 {
-        self.p.friction
-    }
-    /// Elastic contact time \[s\] of a sphere of mass `m` \[kg\] and radius `r`
-    /// \[m\] hitting the substrate at speed `v` \[m/s\].
-    pub fn contact_time(&self, m: f64, r: f64, v: f64) -> f64 {
-        formulas::hertz_contact_time(m, r, self.p.e_eff, v)
-    }
-    /// Elastic peak overlap \[m\] of that impact.
-    pub fn peak_overlap(&self, m: f64, r: f64, v: f64) -> f64 {
-        formulas::hertz_peak_overlap(m, r, self.p.e_eff, v)
-    }
-    /// Normal stiffness 2 E* √(r δ) \[N/m\] at overlap δ \[m\].
-    pub fn normal_stiffness(&self, r: f64, overlap: f64) -> f64 {
-        formulas::hertz_normal_stiffness(self.p.e_eff, r, overlap)
-    }
-    /// Tangential stiffness 8 G* √(r δ) \[N/m\] at overlap δ \[m\].
-    pub fn tangential_stiffness(&self, r: f64, overlap: f64) -> f64 {
-        formulas::mindlin_tangential_stiffness(self.p.g_eff, r, overlap)
-    }
 }
 
-impl Default for HertzMindlinWall {
-    /// [`HertzMindlinWall::paper`].
-    fn default() -> Self {
-        Self::paper()
-    }
+/// The parameter builders and getters both contact laws share (they both
+/// wrap a [`Params`] in a field `p`), written once.
+macro_rules! params_api {
+    ($law:ident) => {
+        impl $law {
+            /// Switches the no-attraction clamp of the total normal force (default on).
+            pub fn with_no_attraction(mut self, on: bool) -> Self {
+                self.p.no_attraction = on;
+                self
+            }
+            /// Chooses the tangential spring variant (default [`TangentialModel::EnergyConserving`]).
+            pub fn with_tangential_model(mut self, model: TangentialModel) -> Self {
+                self.p.tangential = model;
+                self
+            }
+            /// The tangential spring variant.
+            pub fn tangential_model(&self) -> TangentialModel {
+                self.p.tangential
+            }
+            /// Whether the total normal force is clamped at zero.
+            pub fn no_attraction(&self) -> bool {
+                self.p.no_attraction
+            }
+            /// Effective Young's modulus E* \[Pa\].
+            pub fn effective_modulus(&self) -> f64 {
+                self.p.e_eff
+            }
+            /// Effective shear modulus G* \[Pa\].
+            pub fn effective_shear_modulus(&self) -> f64 {
+                self.p.g_eff
+            }
+            /// Coefficient of restitution e \[-\].
+            pub fn restitution(&self) -> f64 {
+                self.p.restitution
+            }
+            /// Damping ratio β = −ln e/√(ln²e + π²) \[-\].
+            pub fn damping_ratio(&self) -> f64 {
+                self.p.beta
+            }
+            /// Friction coefficient μ \[-\].
+            pub fn friction(&self) -> f64 {
+                self.p.friction
+            }
+            /// Elastic contact time \[s\] at impact speed `v` \[m/s\] for effective
+            /// mass `m_eff` \[kg\] and radius `r_eff` \[m\] (on the substrate: the
+            /// sphere's own; see [`formulas::hertz_contact_time`]).
+            pub fn contact_time(&self, m_eff: f64, r_eff: f64, v: f64) -> f64 {
+                formulas::hertz_contact_time(m_eff, r_eff, self.p.e_eff, v)
+            }
+            /// Elastic peak overlap \[m\] of that impact (see [`formulas::hertz_peak_overlap`]).
+            pub fn peak_overlap(&self, m_eff: f64, r_eff: f64, v: f64) -> f64 {
+                formulas::hertz_peak_overlap(m_eff, r_eff, self.p.e_eff, v)
+            }
+            /// Normal stiffness S_n = 2 E* √(R* δ) \[N/m\] at overlap δ \[m\].
+            pub fn normal_stiffness(&self, r_eff: f64, overlap: f64) -> f64 {
+                formulas::hertz_normal_stiffness(self.p.e_eff, r_eff, overlap)
+            }
+            /// Tangential stiffness k_t = 8 G* √(R* δ) \[N/m\] at overlap δ \[m\].
+            pub fn tangential_stiffness(&self, r_eff: f64, overlap: f64) -> f64 {
+                formulas::mindlin_tangential_stiffness(self.p.g_eff, r_eff, overlap)
+            }
+        }
+
+        impl Default for $law {
+            /// The paper's defaults (`paper()`).
+            fn default() -> Self {
+                Self::paper()
+            }
+        }
+    };
 }
+
+params_api!(HertzMindlin);
+params_api!(HertzMindlinWall);
 
 impl WallForce for HertzMindlinWall {
     /// Tangential spring of the sphere relative to the substrate (as for

@@ -33,24 +33,7 @@ pub struct Baoab {
     langevin: Langevin,
 }
 
-impl Baoab {
-    /// The scheme with thermostat `l` (not validated; see [`Baoab::try_new`]).
-    pub fn new(l: Langevin) -> Self {
-        Self { langevin: l }
-    }
-    /// The scheme with a validated thermostat ([`Langevin::validate`]).
-    pub fn try_new(l: Langevin) -> Result<Self> {
-        validate_langevin(&l)?;
-        Ok(Self::new(l))
-    }
-}
-
-impl Default for Baoab {
-    /// Drag and noise in water at 20 °C.
-    fn default() -> Self {
-        Self::new(Langevin::new(Solvent::water_20c()))
-    }
-}
+langevin_scheme!(Baoab);
 
 /// Coefficients of the exact OU step over `h` for friction `xi` \[kg/s\] on
 /// inertia `m` \[kg\] at noise temperature `kt` \[J\]: (c, σ) with c = exp(−ξh/m)

@@ -68,24 +68,7 @@ pub struct ExplicitEuler {
     langevin: Langevin,
 }
 
-impl ExplicitEuler {
-    /// The scheme with thermostat `l` (not validated; see [`ExplicitEuler::try_new`]).
-    pub fn new(l: Langevin) -> Self {
-        Self { langevin: l }
-    }
-    /// The scheme with a validated thermostat ([`Langevin::validate`]).
-    pub fn try_new(l: Langevin) -> Result<Self> {
-        validate_langevin(&l)?;
-        Ok(Self::new(l))
-    }
-}
-
-impl Default for ExplicitEuler {
-    /// Drag and noise in water at 20 °C.
-    fn default() -> Self {
-        Self::new(Langevin::new(Solvent::water_20c()))
-    }
-}
+langevin_scheme!(ExplicitEuler);
 
 impl Integrator for ExplicitEuler {
     fn name(&self) -> &'static str {
@@ -134,24 +117,7 @@ pub struct SemiImplicitEuler {
     langevin: Langevin,
 }
 
-impl SemiImplicitEuler {
-    /// The scheme with thermostat `l` (not validated; see [`SemiImplicitEuler::try_new`]).
-    pub fn new(l: Langevin) -> Self {
-        Self { langevin: l }
-    }
-    /// The scheme with a validated thermostat ([`Langevin::validate`]).
-    pub fn try_new(l: Langevin) -> Result<Self> {
-        validate_langevin(&l)?;
-        Ok(Self::new(l))
-    }
-}
-
-impl Default for SemiImplicitEuler {
-    /// Drag and noise in water at 20 °C.
-    fn default() -> Self {
-        Self::new(Langevin::new(Solvent::water_20c()))
-    }
-}
+langevin_scheme!(SemiImplicitEuler);
 
 impl Integrator for SemiImplicitEuler {
     fn name(&self) -> &'static str {

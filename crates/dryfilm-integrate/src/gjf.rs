@@ -49,17 +49,9 @@ pub struct Gjf {
     langevin: Langevin,
 }
 
-impl Gjf {
-    /// The scheme with thermostat `l` (not validated; see [`Gjf::try_new`]).
-    pub fn new(l: Langevin) -> Self {
-        Self { langevin: l }
-    }
-    /// The scheme with a validated thermostat ([`Langevin::validate`]).
-    pub fn try_new(l: Langevin) -> Result<Self> {
-        validate_langevin(&l)?;
-        Ok(Self::new(l))
-    }
+langevin_scheme!(Gjf);
 
+impl Gjf {
     /// The half-step velocity u_{−1/2} \[m/s\] that makes a GJF run start
     /// consistently (to second order, ignoring noise) from the on-site
     /// velocity `v0` \[m/s\] under the systematic force `f0` \[N\] for a sphere of
@@ -76,13 +68,6 @@ impl Gjf {
         }
         let u = (sb / a) * (v0 - dt * f0 / (2.0 * mass));
         u.is_finite().then_some(u)
-    }
-}
-
-impl Default for Gjf {
-    /// Drag and noise in water at 20 °C.
-    fn default() -> Self {
-        Self::new(Langevin::new(Solvent::water_20c()))
     }
 }
 

@@ -56,6 +56,31 @@
 //! Units: SI throughout (m, s, kg, N, J, K).
 #![warn(missing_docs)]
 
+/// `new`, `try_new` and `Default` of a scheme whose only state is its
+/// [`Langevin`] thermostat, written once.
+macro_rules! langevin_scheme {
+    ($t:ident) => {
+        impl $t {
+            #[doc = concat!("The scheme with thermostat `l` (not validated; see [`", stringify!($t), "::try_new`]).")]
+            pub fn new(l: Langevin) -> Self {
+                Self { langevin: l }
+            }
+            /// The scheme with a validated thermostat ([`Langevin::validate`]).
+            pub fn try_new(l: Langevin) -> Result<Self> {
+                validate_langevin(&l)?;
+                Ok(Self::new(l))
+            }
+        }
+
+        impl Default for $t {
+            /// Drag and noise in water at 20 °C.
+            fn default() -> Self {
+                Self::new(Langevin::new(Solvent::water_20c()))
+            }
+        }
+    };
+}
+
 mod any;
 mod baoab;
 mod euler;

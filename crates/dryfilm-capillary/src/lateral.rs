@@ -83,6 +83,7 @@ use crate::bessel::k0_k1;
 use crate::geometry::{nan_height, protrudes, CapillaryParams};
 use dryfilm_core::error::check_positive;
 use dryfilm_core::{Error, Force, NeighbourQuery, PairForce, PairGeom, PairOut, Result, SystemView, Vec3};
+use rayon::prelude::*;
 use std::f64::consts::PI;
 
 /// Relative tolerance under which two horizontal distances count as equal \[-\].
@@ -236,6 +237,26 @@ struct Scratch {
     protr: Vec<bool>,
     pool: Vec<Cand>,
     arcs: Vec<(f64, f64)>,
+    /// Storage indices of the protruding spheres, ascending.
+    active: Vec<u32>,
+    /// One per block of [`SEARCH_BLOCK`] protruding spheres.
+    blocks: Vec<Block>,
+}
+
+/// Number of protruding spheres one task of the fresh search handles. One
+/// search costs 1–20 µs (dense to sparse layer), so a block is 16–320 µs of
+/// work: far above rayon's per-task overhead, while the paper's 841–1683
+/// spheres still give dozens of blocks to balance.
+const SEARCH_BLOCK: usize = 16;
+
+/// Scratch and output of one block of the fresh search.
+#[derive(Debug, Clone, Default)]
+struct Block {
+    pool: Vec<Cand>,
+    arcs: Vec<(f64, f64)>,
+    /// The visibilities found, in (i, distance, id) order.
+    found: Vec<reuse::Directed>,
+    stats: LateralStats,
 }
 
 /// Lateral capillary immersion force between protruding spheres, screened
@@ -743,42 +764,68 @@ impl Force for LateralCapillary {
             self.stats.screened_pairs = self.cache.links.len();
             return Ok(());
         }
-        // fresh search (recording the visibilities when the list is reused later)
+        // fresh search: the spheres' searches are independent, so they run in
+        // blocks (in parallel inside a rayon pool); the forces are then added
+        // in storage order of i and (distance, id) order of j, as a serial
+        // search would, so the result does not depend on the thread count
         self.rebuilds += 1;
         let max_r = self.effective_max_radius(sys.domain.lx(), sys.domain.ly());
         let symmetric = self.screening == Screening::Symmetric;
         let radius = sys.particles.radius();
-        let Scratch { charge, protr, pool, arcs } = &mut self.scratch;
+        let Scratch { charge, protr, active, blocks, .. } = &mut self.scratch;
+        active.clear();
+        active.extend((0..n as u32).filter(|&i| protr[i as usize]));
+        let nblocks = active.len().div_ceil(SEARCH_BLOCK);
+        if blocks.len() < nblocks {
+            blocks.resize_with(nblocks, Block::default);
+        }
+        let ctx = Ctx { protr, radius, ids: sys.particles.ids(), max_r, w };
+        let run_block = |(b, idx): (&mut Block, &[u32])| {
+            let Block { pool, arcs, found, stats } = b;
+            found.clear();
+            *stats = LateralStats::default();
+            for &i in idx {
+                let i = i as usize;
+                search(&ctx, q, i, pool, arcs, stats, |c, beta| {
+                    found.push(reuse::Directed { i: i as u32, j: c.j as u32, beta, dx: c.dx, dy: c.dy });
+                });
+            }
+        };
+        let blocks = &mut blocks[..nblocks];
+        if rayon::current_thread_index().is_some() && nblocks > 1 {
+            blocks.par_iter_mut().zip(active.par_chunks(SEARCH_BLOCK)).for_each(run_block);
+        } else {
+            blocks.iter_mut().zip(active.chunks(SEARCH_BLOCK)).for_each(run_block);
+        }
+        let record = reuse && n <= u32::MAX as usize;
         let directed = &mut self.cache.directed;
         directed.clear();
-        let record = reuse && n <= u32::MAX as usize;
-        let ctx = Ctx { protr, radius, ids: sys.particles.ids(), max_r, w };
         let mut stats = LateralStats { protruding, rebuilt: true, ..LateralStats::default() };
-        for i in 0..n {
-            if !ctx.protr[i] {
-                continue;
+        for b in blocks.iter() {
+            stats.visible_pairs += b.stats.visible_pairs;
+            stats.candidates += b.stats.candidates;
+            stats.rings += b.stats.rings;
+            stats.closed_horizons += b.stats.closed_horizons;
+            for e in &b.found {
+                let (i, j) = (e.i as usize, e.j as usize);
+                let qq = charge[i] * charge[j];
+                if qq != 0.0 {
+                    let l = (e.dx * e.dx + e.dy * e.dy).sqrt();
+                    let lh = l.max(radius[i] + radius[j]);
+                    let fac = two_pi_gamma * qq * e.beta * law.kernel(lh) / lh;
+                    let v = Vec3::new(fac * e.dx, fac * e.dy, 0.0);
+                    if symmetric {
+                        let half = 0.5 * v;
+                        force[i] += half;
+                        force[j] -= half;
+                    } else {
+                        force[i] += v;
+                    }
+                }
             }
-            let qi = charge[i];
-            let ri = radius[i];
-            search(&ctx, q, i, pool, arcs, &mut stats, |c, beta| {
-                if record {
-                    directed.push(reuse::Directed { i: i as u32, j: c.j as u32, beta, dx: c.dx, dy: c.dy });
-                }
-                let qq = qi * charge[c.j];
-                if qq == 0.0 {
-                    return;
-                }
-                let lh = c.l.max(ri + radius[c.j]);
-                let fac = two_pi_gamma * qq * beta * law.kernel(lh) / lh;
-                let v = Vec3::new(fac * c.dx, fac * c.dy, 0.0);
-                if symmetric {
-                    let half = 0.5 * v;
-                    force[i] += half;
-                    force[c.j] -= half;
-                } else {
-                    force[i] += v;
-                }
-            });
+            if record {
+                directed.extend_from_slice(&b.found);
+            }
         }
         if record {
             self.cache.build(sys, &self.scratch.protr, symmetric, self.rebuild_threshold);

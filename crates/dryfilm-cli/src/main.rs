@@ -3,7 +3,7 @@
 //! trajectory frame, resume a run. See docs/cli.md.
 
 use clap::{Parser, Subcommand};
-use dryfilm::scenes::{BuildOptions, PRESETS};
+use dryfilm::scenes::PRESETS;
 use dryfilm_cli::run::ProgressMode;
 use dryfilm_cli::{analyze, forces, load_scene, out_dir, run, CliError, CliResult};
 use std::path::PathBuf;
@@ -51,10 +51,6 @@ enum Command {
         /// Override a scene field by its TOML path, unit in the value: run.t_end=2us, box.width=0.5um.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
-        /// Lateral capillary visibility-list reuse: rebuild threshold δ_β/r (0 = exact search every
-        /// step, the default; 0.02 = the capillary crate's recommended, much faster, approximation).
-        #[arg(long, value_name = "DELTA")]
-        lateral_reuse: Option<f64>,
         /// No progress output.
         #[arg(long, short)]
         quiet: bool,
@@ -105,9 +101,6 @@ enum Command {
         /// Worker threads.
         #[arg(long)]
         threads: Option<usize>,
-        /// Lateral visibility-list rebuild threshold δ_β/r (default: that of the original run).
-        #[arg(long, value_name = "DELTA")]
-        lateral_reuse: Option<f64>,
         /// No progress output.
         #[arg(long, short)]
         quiet: bool,
@@ -146,7 +139,7 @@ fn print_summary(s: &run::RunSummaryJson, dir: &std::path::Path) {
 
 fn main_inner(cli: Cli) -> CliResult<()> {
     match cli.command {
-        Command::Run { scene, out, threads, seed, sets, lateral_reuse, quiet } => {
+        Command::Run { scene, out, threads, seed, sets, quiet } => {
             let mut s = load_scene(&scene, &sets)?;
             if let Some(t) = threads {
                 s.run.threads = t;
@@ -157,8 +150,7 @@ fn main_inner(cli: Cli) -> CliResult<()> {
             let dir = out_dir(&s, out.as_deref());
             s.output.directory = dir.display().to_string();
             let mode = if quiet { ProgressMode::Quiet } else { ProgressMode::Auto };
-            let opts = BuildOptions { lateral_rebuild_threshold: lateral_reuse.unwrap_or(0.0) };
-            let summary = run::run(&s, &dir, mode, &opts)?;
+            let summary = run::run(&s, &dir, mode)?;
             print_summary(&summary, &dir);
         }
         Command::Presets => {
@@ -195,9 +187,9 @@ fn main_inner(cli: Cli) -> CliResult<()> {
                 outn!("{}", analyze::table(&report));
             }
         }
-        Command::Resume { dir, sets, threads, lateral_reuse, quiet } => {
+        Command::Resume { dir, sets, threads, quiet } => {
             let mode = if quiet { ProgressMode::Quiet } else { ProgressMode::Auto };
-            let summary = run::resume(&dir, &sets, threads, lateral_reuse, mode)?;
+            let summary = run::resume(&dir, &sets, threads, mode)?;
             print_summary(&summary, &dir);
         }
     }

@@ -9,7 +9,6 @@
 //! | `timeseries.csv` | the drying time series (`output.csv_every`) |
 //! | `trajectory.xyz` | extended-XYZ frames (`output.xyz_every`, first and last always) |
 //! | `checkpoint.bin` | the final state (and every `output.checkpoint_every` steps) |
-//! | `build-options.json` | the [`BuildOptions`] of the run (read back by `resume`) |
 //! | `plots/` | `snapshots.png` (Fig. 5-style grid), `order_vs_h_over_d.png` (Fig. 6-style), `layer_counts.png`, snapshot pictures |
 
 use crate::analyze::LayerJson;
@@ -17,7 +16,7 @@ use crate::{CliError, CliResult};
 use dryfilm::analysis::{analyze, AnalysisOptions};
 use dryfilm::io::render::{self, SnapshotRecorder, SnapshotStyle};
 use dryfilm::io::{read_csv, write_json, DryingCsv, SceneFile, Snapshot, XyzOptions, XyzWriter};
-use dryfilm::scenes::{self, BuildOptions, FilmCheckpoint, FilmSim, StopRule};
+use dryfilm::scenes::{self, FilmCheckpoint, FilmSim, StopRule};
 use dryfilm::{Frame, Observer};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
@@ -211,62 +210,29 @@ pub fn checkpoint_path(dir: &Path) -> PathBuf {
     dir.join("checkpoint.bin")
 }
 
-/// The build options file of a run in `dir`.
-pub fn options_path(dir: &Path) -> PathBuf {
-    dir.join("build-options.json")
-}
-
-#[derive(Serialize, serde::Deserialize)]
-struct OptionsJson {
-    lateral_rebuild_threshold: f64,
-}
-
-fn save_options(dir: &Path, o: &BuildOptions) -> CliResult<()> {
-    Ok(write_json(options_path(dir), &OptionsJson { lateral_rebuild_threshold: o.lateral_rebuild_threshold })?)
-}
-
-/// Runs `scene` (validated) from its initial state with build options
-/// `opts`, writing every output into `dir`; returns the summary also
-/// written to `dir/summary.json`.
-pub fn run(scene: &SceneFile, dir: &Path, mode: ProgressMode, opts: &BuildOptions) -> CliResult<RunSummaryJson> {
+/// Runs `scene` (validated) from its initial state, writing every output
+/// into `dir`; returns the summary also written to `dir/summary.json`.
+pub fn run(scene: &SceneFile, dir: &Path, mode: ProgressMode) -> CliResult<RunSummaryJson> {
     scene.validate()?;
-    let sim = scenes::build_options(scene, opts)?;
+    let sim = scenes::build(scene)?;
     std::fs::create_dir_all(dir.join("plots"))
         .map_err(|e| CliError::Other(format!("cannot create {}: {e}", dir.display())))?;
     scene.save(dir.join("scene.toml"))?;
-    save_options(dir, opts)?;
-    drive(scene, dir, sim, mode, false, opts)
+    drive(scene, dir, sim, mode, false)
 }
 
 /// Continues the run in `dir` from `dir/checkpoint.bin` with the scene of
 /// `dir/scene.toml` (after the `--set` overrides `sets`, e.g. a later
-/// `run.t_end`), appending to its trajectory and time series. The build
-/// options are those of `dir/build-options.json` (default when absent)
-/// unless `lateral_reuse` gives another rebuild threshold.
-pub fn resume(
-    dir: &Path,
-    sets: &[String],
-    threads: Option<usize>,
-    lateral_reuse: Option<f64>,
-    mode: ProgressMode,
-) -> CliResult<RunSummaryJson> {
+/// `run.t_end`), appending to its trajectory and time series.
+pub fn resume(dir: &Path, sets: &[String], threads: Option<usize>, mode: ProgressMode) -> CliResult<RunSummaryJson> {
     let mut scene = crate::apply_sets(SceneFile::load(dir.join("scene.toml"))?, sets)?;
     if let Some(t) = threads {
         scene.run.threads = t;
     }
-    let mut opts = BuildOptions::default();
-    if options_path(dir).exists() {
-        let o: OptionsJson = dryfilm::io::read_json(options_path(dir))?;
-        opts.lateral_rebuild_threshold = o.lateral_rebuild_threshold;
-    }
-    if let Some(d) = lateral_reuse {
-        opts.lateral_rebuild_threshold = d;
-    }
     let c = FilmCheckpoint::read(checkpoint_path(dir))?;
-    let sim = scenes::restore_options(&scene, &c, &opts)?;
+    let sim = scenes::restore(&scene, &c)?;
     scene.save(dir.join("scene.toml"))?;
-    save_options(dir, &opts)?;
-    drive(&scene, dir, sim, mode, true, &opts)
+    drive(&scene, dir, sim, mode, true)
 }
 
 fn drive(
@@ -275,7 +241,6 @@ fn drive(
     mut sim: FilmSim,
     mode: ProgressMode,
     resumed: bool,
-    opts: &BuildOptions,
 ) -> CliResult<RunSummaryJson> {
     let o = &scene.output;
     let stop = StopRule::of(scene);
@@ -321,7 +286,7 @@ fn drive(
             // Periodic checkpoint; continue from it exactly as `dryfilm resume` would.
             sim.write_checkpoint(&ck_path)?;
             let c = FilmCheckpoint::read(&ck_path)?;
-            sim = scenes::restore_options(scene, &c, opts)?;
+            sim = scenes::restore(scene, &c)?;
             outputs.attach(&mut sim);
         }
     }
@@ -376,7 +341,7 @@ fn drive(
         wall_time_s: wall_s,
         particle_steps_per_s: if wall_s > 0.0 { (n as u64 * steps_this_run) as f64 / wall_s } else { 0.0 },
         threads,
-        lateral_rebuild_threshold: opts.lateral_rebuild_threshold,
+        lateral_rebuild_threshold: scene.forces.capillary.lateral_rebuild_threshold,
         max_overlap_ratio: sim.stats().max_overlap_ratio,
         warnings,
     };

@@ -173,19 +173,17 @@ fn check_resume(name: &str, a_extra: &[&str], b_extra: &[&str]) {
 
 #[test]
 fn resume_continues_bit_identically() {
-    // Exact lateral screening (the default): no checkpoint needed in A.
-    check_resume("resume-exact", &[], &[]);
+    // Exact lateral screening: no checkpoint needed in A.
+    let exact = ["--set", "forces.capillary.lateral_rebuild_threshold=0"];
+    check_resume("resume-exact", &exact, &exact);
 }
 
 #[test]
 fn resume_continues_bit_identically_with_lateral_reuse() {
-    // With visibility-list reuse A must have written (and continued from) a
-    // checkpoint at step 1000 too; resume reads the option from B's folder.
-    check_resume(
-        "resume-reuse",
-        &["--set", "output.checkpoint_every=1000", "--lateral-reuse", "0.02"],
-        &["--lateral-reuse", "0.02"],
-    );
+    // With visibility-list reuse (the presets' default) A must have written
+    // (and continued from) a checkpoint at step 1000 too; resume reads the
+    // threshold from B's scene.toml.
+    check_resume("resume-reuse", &["--set", "output.checkpoint_every=1000"], &[]);
 }
 
 #[test]

@@ -53,13 +53,18 @@ impl Domain {
         self.lx * self.ly
     }
 
-    /// Minimum-image convention applied to a separation vector `d` \[m\].
+    /// Minimum-image convention applied to a separation vector `d` \[m\]:
+    /// each periodic component is reduced by `l · round(d/l)`.
+    ///
+    /// A component with |d| ≤ 0.4999 l is returned unchanged without the
+    /// division and rounding (for it `round(d/l)` is 0, so the result is
+    /// bitwise the same); this is the common case in neighbour searches.
     #[inline]
     pub fn min_image(&self, mut d: Vec3) -> Vec3 {
-        d.x -= self.lx * (d.x / self.lx).round();
-        d.y -= self.ly * (d.y / self.ly).round();
+        d.x = reduce(d.x, self.lx);
+        d.y = reduce(d.y, self.ly);
         if let Some(lz) = self.lz {
-            d.z -= lz * (d.z / lz).round();
+            d.z = reduce(d.z, lz);
         }
         d
     }
@@ -73,6 +78,19 @@ impl Domain {
             p.z = wrap1(p.z, lz);
         }
         p
+    }
+}
+
+/// `x − l·round(x/l)`, skipping the division and rounding where |x| ≤
+/// 0.4999 l: there |x/l| rounds to less than ½ whatever the rounding of
+/// the quotient, so `round` gives 0 and the result is `x` bitwise (NaN
+/// also passes through unchanged, as in the full formula).
+#[inline(always)]
+fn reduce(x: f64, l: f64) -> f64 {
+    if x.abs() <= 0.4999 * l {
+        x
+    } else {
+        x - l * (x / l).round()
     }
 }
 

@@ -394,6 +394,15 @@ pub struct CapillarySection {
     /// Capillary length 1/q \[mm\], > 0, used by the `k0` closure and the
     /// `bessel-k1` law (default 2.72, water: √(γ/(Δρ g))).
     pub capillary_length_mm: f64,
+    /// Visibility-list rebuild threshold δ_β / r of the lateral force
+    /// \[-\], ≥ 0 (default 0.02, the capillary crate's
+    /// `RECOMMENDED_REBUILD_THRESHOLD`): the screening β is searched afresh
+    /// once a protruding sphere has moved horizontally by this fraction of
+    /// a radius, and reused in between (forces follow the current
+    /// positions and charges; only β is frozen). 0 searches at every step
+    /// (exact screening, 3–40× slower). A numerical approximation the
+    /// paper does not make; its measured error is in docs/physics.md.
+    pub lateral_rebuild_threshold: f64,
 }
 
 impl Default for CapillarySection {
@@ -408,6 +417,7 @@ impl Default for CapillarySection {
             closure: Closure::Flat,
             lateral_law: LateralLaw::InverseDistance,
             capillary_length_mm: 2.72,
+            lateral_rebuild_threshold: 0.02,
         }
     }
 }
@@ -885,6 +895,7 @@ impl SceneFile {
         check_positive("forces.capillary.surface_tension_mN_per_m", k.surface_tension_mn_per_m)?;
         check_range("forces.capillary.contact_angle_deg", k.contact_angle_deg, 0.0, 180.0, "in [0, 180] deg")?;
         check_positive("forces.capillary.capillary_length_mm", k.capillary_length_mm)?;
+        check_non_negative("forces.capillary.lateral_rebuild_threshold", k.lateral_rebuild_threshold)?;
         if f.brownian.enabled && !f.drag.enabled {
             return Err(Error::Inconsistent(
                 "forces.brownian.enabled = true requires forces.drag.enabled = true \

@@ -141,19 +141,6 @@ pub fn recommended_bilayer() -> SceneFile {
     recommended(SceneFile::paper_bilayer(), "recommended-bilayer", "paper bilayer (coverage 2.0)")
 }
 
-/// Choices for building a scene that the scene-file schema does not hold
-/// (yet); the default is the exact, schema-only build.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct BuildOptions {
-    /// Visibility-list rebuild threshold δ_β / r of the lateral capillary
-    /// force \[-\], ≥ 0 ([`LateralCapillary::with_rebuild_threshold`]): 0 (the
-    /// default) searches the screening afresh at every step;
-    /// [`dryfilm_capillary::RECOMMENDED_REBUILD_THRESHOLD`] reuses it until
-    /// a protruding sphere has moved by that fraction of a radius (much
-    /// cheaper; an approximation of the screening, see docs/physics.md, "Visibility-list reuse").
-    pub lateral_rebuild_threshold: f64,
-}
-
 /// The force laws of a scene file, each `None` when switched off.
 #[derive(Debug, Clone)]
 pub struct FilmLaws {
@@ -169,11 +156,6 @@ pub struct FilmLaws {
 
 /// The force laws of `scene` (validated), in SI.
 pub fn laws(scene: &SceneFile) -> Result<FilmLaws> {
-    laws_with(scene, &BuildOptions::default())
-}
-
-/// As [`laws`] with build options `opts`.
-pub fn laws_with(scene: &SceneFile, opts: &BuildOptions) -> Result<FilmLaws> {
     let f = &scene.forces;
     let sphere = scene.materials.sphere.to_material()?;
     let substrate = scene.materials.substrate.to_material()?;
@@ -241,7 +223,7 @@ pub fn laws_with(scene: &SceneFile, opts: &BuildOptions) -> Result<FilmLaws> {
             LateralCapillary::new(params)
                 .with_law(law)?
                 .with_screening(screening)
-                .with_rebuild_threshold(opts.lateral_rebuild_threshold)?,
+                .with_rebuild_threshold(k.lateral_rebuild_threshold)?,
         )
     } else {
         None
@@ -323,20 +305,9 @@ pub fn build(scene: &SceneFile) -> Result<FilmSim> {
 /// As [`build`] with the given initial `particles` instead of the scene's
 /// (the scene is validated).
 pub fn build_with(scene: &SceneFile, particles: Particles) -> Result<FilmSim> {
-    build_with_options(scene, particles, &BuildOptions::default())
-}
-
-/// As [`build`] with build options `opts`.
-pub fn build_options(scene: &SceneFile, opts: &BuildOptions) -> Result<FilmSim> {
-    scene.validate()?;
-    build_with_options(scene, particles(scene)?, opts)
-}
-
-/// As [`build_with`] with build options `opts`.
-pub fn build_with_options(scene: &SceneFile, particles: Particles, opts: &BuildOptions) -> Result<FilmSim> {
     scene.validate()?;
     let domain = scene.domain()?;
-    let laws = laws_with(scene, opts)?;
+    let laws = laws(scene)?;
     let s = Scene::new(particles, domain)
         .pair(laws.pair)
         .wall(laws.wall)
@@ -371,16 +342,12 @@ pub fn build_with_options(scene: &SceneFile, particles: Particles, opts: &BuildO
 /// reloads its own periodic checkpoints this way, so `dryfilm resume`
 /// reproduces the original run exactly).
 ///
-/// With lateral visibility-list reuse ([`BuildOptions`]) the rebuilt
+/// With lateral visibility-list reuse
+/// (`forces.capillary.lateral_rebuild_threshold` > 0) the rebuilt
 /// simulation starts without a list; [`Simulation::checkpoint`] drops the
 /// list of the running simulation too, so both take the same decisions.
 pub fn restore(scene: &SceneFile, c: &FilmCheckpoint) -> Result<FilmSim> {
-    restore_options(scene, c, &BuildOptions::default())
-}
-
-/// As [`restore`] with build options `opts`.
-pub fn restore_options(scene: &SceneFile, c: &FilmCheckpoint, opts: &BuildOptions) -> Result<FilmSim> {
-    let mut sim = build_with_options(scene, c.particles.clone(), opts)?;
+    let mut sim = build_with(scene, c.particles.clone())?;
     sim.restore(c)?;
     Ok(sim)
 }
@@ -450,12 +417,16 @@ mod tests {
     }
 
     #[test]
-    fn build_options_reach_the_lateral_force() {
-        let s = SceneFile::paper_monolayer();
+    fn scene_key_reaches_the_lateral_force() {
+        let mut s = SceneFile::paper_monolayer();
+        assert_eq!(
+            laws(&s).unwrap().lateral.unwrap().rebuild_threshold(),
+            dryfilm_capillary::RECOMMENDED_REBUILD_THRESHOLD
+        );
+        s.forces.capillary.lateral_rebuild_threshold = 0.0;
         assert_eq!(laws(&s).unwrap().lateral.unwrap().rebuild_threshold(), 0.0);
-        let o = BuildOptions { lateral_rebuild_threshold: 0.02 };
-        assert_eq!(laws_with(&s, &o).unwrap().lateral.unwrap().rebuild_threshold(), 0.02);
-        assert!(laws_with(&s, &BuildOptions { lateral_rebuild_threshold: -1.0 }).is_err());
+        s.forces.capillary.lateral_rebuild_threshold = -1.0;
+        assert!(laws(&s).is_err());
     }
 
     #[test]

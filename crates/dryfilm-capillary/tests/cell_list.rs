@@ -50,3 +50,48 @@ fn cell_list_matches_brute_force() {
         }
     }
 }
+
+/// The fresh search runs in blocks of spheres, in parallel inside a rayon
+/// pool: the forces must be bitwise those of the serial search (same pair
+/// order), for any pool size, with and without missing sites.
+#[test]
+fn parallel_search_is_bitwise_the_serial_search() {
+    use dryfilm_core::{Force, SystemView, Vec3};
+    let (full, d) = jittered_hex(24, 24, R, 2.04 * R, 0.015 * R, 11);
+    // a sparse layer too (every third site empty): long searches, unequal blocks
+    let mut sparse = dryfilm_core::Particles::with_capacity(full.len());
+    for (k, x) in full.pos().iter().enumerate() {
+        if k % 3 != 1 {
+            sparse.push_sphere(*x, R, &dryfilm_core::Material::silica(), 0).unwrap();
+        }
+    }
+    for p in [&full, &sparse] {
+        let list = CellList::new(p, &d, 2.04 * R);
+        let q = list.query(p, &d);
+        let env = env(R);
+        let sys = SystemView { particles: p, domain: &d, env: &env };
+        let run = |threads: Option<usize>| -> (Vec<u64>, dryfilm_capillary::LateralStats) {
+            let mut law = LateralCapillary::paper();
+            let mut f = vec![Vec3::ZERO; p.len()];
+            let mut t = vec![Vec3::ZERO; p.len()];
+            match threads {
+                None => law.accumulate(&sys, &q, &mut f, &mut t).unwrap(),
+                Some(k) => rayon::ThreadPoolBuilder::new()
+                    .num_threads(k)
+                    .build()
+                    .unwrap()
+                    .install(|| law.accumulate(&sys, &q, &mut f, &mut t))
+                    .unwrap(),
+            }
+            (f.iter().flat_map(|v| [v.x, v.y, v.z]).map(f64::to_bits).collect(), law.stats())
+        };
+        let (serial, s0) = run(None);
+        assert!(s0.protruding > 64, "needs several blocks: {}", s0.protruding);
+        assert!(serial.iter().any(|&b| b != 0));
+        for k in [1, 2, 3, 8] {
+            let (par, s) = run(Some(k));
+            assert_eq!(par, serial, "{k} threads");
+            assert_eq!(s, s0, "{k} threads: statistics");
+        }
+    }
+}

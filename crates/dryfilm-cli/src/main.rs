@@ -91,6 +91,11 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Redraw DIR/plots/order_vs_h_over_d.png and layer_counts.png from DIR/timeseries.csv.
+    Plot {
+        /// The output folder of a run.
+        dir: PathBuf,
+    },
     /// Continue a run from DIR/checkpoint.bin (scene from DIR/scene.toml).
     Resume {
         /// The output folder of an earlier run.
@@ -186,6 +191,12 @@ fn main_inner(cli: Cli) -> CliResult<()> {
                 out!("{} frame {idx} of {n}", xyz.display());
                 outn!("{}", analyze::table(&report));
             }
+        }
+        Command::Plot { dir } => {
+            for w in run::draw_series_plots(&dir)? {
+                out!("warning: {w}");
+            }
+            out!("plots in {}", dir.join("plots").display());
         }
         Command::Resume { dir, sets, threads, quiet } => {
             let mode = if quiet { ProgressMode::Quiet } else { ProgressMode::Auto };

@@ -311,16 +311,7 @@ fn drive(
         render::render_snapshot_grid(&panels, 4, &SnapshotStyle::default())?.save_png(dir.join("plots/snapshots.png"))
     })??;
     if o.csv_every > 0 {
-        let ts = read_csv(&csv_path)?;
-        for (name, fig) in [
-            ("order_vs_h_over_d.png", render::order_vs_thickness(&ts)),
-            ("layer_counts.png", render::layer_counts(&ts)),
-        ] {
-            match fig.and_then(|fig| fig.save_png(dir.join("plots").join(name))) {
-                Ok(()) => {}
-                Err(e) => warnings.push(format!("plots/{name} not written: {e}")),
-            }
-        }
+        warnings.extend(draw_series_plots(dir)?);
     }
     // Summary.
     let report = analyze(f.particles.pos(), f.particles.radius(), f.domain, &AnalysisOptions::default())?;
@@ -347,6 +338,25 @@ fn drive(
     };
     write_json(dir.join("summary.json"), &summary)?;
     Ok(summary)
+}
+
+/// Draws `plots/order_vs_h_over_d.png` (Fig. 6-style) and
+/// `plots/layer_counts.png` from `dir/timeseries.csv`; returns a warning
+/// for each picture that could not be drawn (e.g. no `h_over_d` column).
+/// Errors when the time series cannot be read.
+pub fn draw_series_plots(dir: &Path) -> CliResult<Vec<String>> {
+    let ts = read_csv(dir.join("timeseries.csv"))?;
+    std::fs::create_dir_all(dir.join("plots"))
+        .map_err(|e| CliError::Other(format!("cannot create {}: {e}", dir.join("plots").display())))?;
+    let mut warnings = Vec::new();
+    for (name, fig) in
+        [("order_vs_h_over_d.png", render::order_vs_thickness(&ts)), ("layer_counts.png", render::layer_counts(&ts))]
+    {
+        if let Err(e) = fig.and_then(|fig| fig.save_png(dir.join("plots").join(name))) {
+            warnings.push(format!("plots/{name} not written: {e}"));
+        }
+    }
+    Ok(warnings)
 }
 
 fn gcd(a: u64, b: u64) -> u64 {

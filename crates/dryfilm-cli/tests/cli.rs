@@ -100,6 +100,12 @@ fn run_writes_every_output_and_they_parse() {
         let bytes = std::fs::read(dir.join("plots").join(p)).unwrap();
         assert!(bytes.starts_with(b"\x89PNG"), "plots/{p} is not a PNG");
     }
+    // `plot` redraws the time-series pictures byte for byte.
+    let order = dir.join("plots/order_vs_h_over_d.png");
+    let drawn = std::fs::read(&order).unwrap();
+    std::fs::remove_file(&order).unwrap();
+    ok(&["plot", dir.to_str().unwrap()]);
+    assert_eq!(std::fs::read(&order).unwrap(), drawn, "plot redraws order_vs_h_over_d.png");
     // `analyze` of the last frame agrees with the summary.
     let o = ok(&["analyze", dir.join("trajectory.xyz").to_str().unwrap(), "--json"]);
     let a: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();

@@ -92,7 +92,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::domain::Domain;
-use crate::force::{Body, BodyOut, PairForce, PairGeom, PairOut, WallForce, WallGeom};
+use crate::force::{Body, BodyOut, History, PairForce, PairGeom, PairOut, WallForce, WallGeom};
 use crate::Vec3;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestCaseResult, TestError, TestRng, TestRunner};
@@ -623,12 +623,17 @@ fn jiggle(v: Vec3, len: f64) -> Vec3 {
     v + Vec3::new(len, -len, len)
 }
 
+/// The body with its velocity and spin moved by 4ε relative: a
+/// rounding-size perturbation.
+fn jiggle_body(b: &Body) -> Body {
+    let e = 4.0 * f64::EPSILON;
+    with_kinematics(b, jiggle(b.vel, e * b.vel.length()), jiggle(b.omega, e * b.omega.length()))
+}
+
 /// The pair with d moved by `len` \[m\] per component and the velocities and
 /// spins by 4ε relative: a rounding-size perturbation.
 fn jiggle_pair(g: &PairGeom, len: f64) -> PairGeom {
-    let e = 4.0 * f64::EPSILON;
-    let b = |b: &Body| with_kinematics(b, jiggle(b.vel, e * b.vel.length()), jiggle(b.omega, e * b.omega.length()));
-    PairGeom::new(jiggle(g.d, len), b(&g.i), b(&g.j))
+    PairGeom::new(jiggle(g.d, len), jiggle_body(&g.i), jiggle_body(&g.j))
 }
 
 fn finite_vec(v: Vec3) -> bool {
@@ -705,74 +710,8 @@ fn with_kinematics(b: &Body, vel: Vec3, omega: Vec3) -> Body {
     Body { vel, omega, ..*b }
 }
 
-// ---------------------------------------------------------------------------
-// Pair checks
-
-/// Runs every applicable check on a pair law (except those in
-/// [`LawSpec::skip`]); returns the outcomes or the first failure.
-pub fn check_pair_law<L: PairForce>(law: &L, spec: &LawSpec) -> Result<ConformanceReport, ConformanceError> {
-    validate(spec)?;
-    let checks: [CheckFn<L>; 11] = [
-        (Check::Finite, check_pair_finite),
-        (Check::Cutoff, check_pair_cutoff),
-        (Check::Newton3, check_pair_newton),
-        (Check::AngularMomentum, check_pair_angular_momentum),
-        (Check::Rotation, check_pair_invariance),
-        (Check::Translation, check_pair_translation),
-        (Check::PeriodicImage, check_pair_periodic),
-        (Check::Energy, check_pair_energy),
-        (Check::Friction, check_pair_friction),
-        (Check::Collision, check_pair_collision),
-        (Check::ZeroDt, check_pair_zero_dt),
-    ];
-    let mut report = ConformanceReport::default();
-    for (check, run) in checks {
-        if !spec.skip.contains(&check) {
-            report.outcomes.push(run(law, spec)?);
-        }
-    }
-    Ok(report)
-}
-
-/// [`check_pair_law`], panicking with the failure's explanation.
-#[track_caller]
-pub fn assert_pair_law<L: PairForce>(law: &L, spec: &LawSpec) -> ConformanceReport {
-    match check_pair_law(law, spec) {
-        Ok(r) => r,
-        Err(e) => panic!("{e}"),
-    }
-}
-
-fn pair_edges(spec: &LawSpec, cutoff: f64) -> Vec<PairGeom> {
-    let s = &spec.sample;
-    let v = s.max_speed;
-    let w = s.max_omega;
-    let mut out = Vec::new();
-    for &(ri, rj) in &[(s.radius.0, s.radius.0), (s.radius.0, s.radius.1), (s.radius.1, s.radius.1)] {
-        let contact = ri + rj;
-        let mut dists = vec![contact + s.gap.0, contact + s.gap.1];
-        for g in [0.0, cutoff] {
-            if g.is_finite() && g >= s.gap.0 && g <= s.gap.1 {
-                dists.push(contact + g);
-            }
-        }
-        // one ulp of overlap and of gap, when in the domain
-        for dd in [ulp_down(contact), ulp_up(contact)] {
-            if dd - contact >= s.gap.0 && dd - contact <= s.gap.1 {
-                dists.push(dd);
-            }
-        }
-        for &dist in &dists {
-            for &(vel, omega) in &[(Vec3::ZERO, Vec3::ZERO), (Vec3::splat(v), Vec3::splat(w))] {
-                let bi = Body { radius: ri, mass: sphere_mass(s.density, ri), vel, omega, species: 0 };
-                let bj = Body { vel: -vel, omega: -omega, radius: rj, mass: sphere_mass(s.density, rj), species: 0 };
-                let dist = dist.max(0.0);
-                out.push(PairGeom::new(Vec3::new(0.6, 0.0, 0.8) * dist, bi, bj));
-                out.push(PairGeom::new(Vec3::Z * dist, bi, bj));
-            }
-        }
-    }
-    out
+fn eps4(x: f64) -> f64 {
+    4.0 * f64::EPSILON * x
 }
 
 fn ulp_down(x: f64) -> f64 {
@@ -791,68 +730,205 @@ fn ulp_up(x: f64) -> f64 {
     }
 }
 
-/// Finite output (and energy) for every sampled input, fresh and along
-/// history sequences, and at the domain's edges (extreme gaps, gap 0,
-/// one-ulp overlap and gap, the cutoff, extreme radii and speeds, centres
-/// coincident when the gap range reaches −(r_i + r_j)), with `dt` and 0.
-pub fn check_pair_finite<L: PairForce>(law: &L, spec: &LawSpec) -> CheckResult {
+/// Centre distances (pair) or heights (wall) \[m\] of the edge cases, for
+/// surfaces in contact at `contact` \[m\]: the extreme gaps, gap 0 and the
+/// cutoff, one ulp of overlap and of gap (each when in the gap range).
+fn edge_distances(s: &SampleSpec, contact: f64, cutoff: f64) -> Vec<f64> {
+    let mut dists = vec![contact + s.gap.0, contact + s.gap.1];
+    for g in [0.0, cutoff] {
+        if g.is_finite() && g >= s.gap.0 && g <= s.gap.1 {
+            dists.push(contact + g);
+        }
+    }
+    // one ulp of overlap and of gap, when in the domain
+    for dd in [ulp_down(contact), ulp_up(contact)] {
+        if dd - contact >= s.gap.0 && dd - contact <= s.gap.1 {
+            dists.push(dd);
+        }
+    }
+    dists
+}
+
+fn fd_scale(gap: f64, cutoff: f64, r_min: f64) -> f64 {
+    let mut l = gap.abs().min(r_min);
+    if cutoff.is_finite() {
+        l = l.min((gap - cutoff).abs());
+    }
+    l
+}
+
+fn friction_case(mu: f64, tol: f64, f: Vec3, n: Vec3, k: usize, tally: &Tally) -> TestCaseResult {
+    let fnorm = f.dot(n);
+    let ft = (f - fnorm * n).length();
+    let bound = mu * fnorm.abs() * (1.0 + tol) + 4.0 * f64::EPSILON * f.length();
+    tally.record(rel(ft, mu * fnorm.abs()));
+    if ft <= bound {
+        Ok(())
+    } else {
+        Err(TestCaseError::fail(format!(
+            "|F_t| = {ft:e} N exceeds mu |F_n| = {mu} * {:e} N (bound {bound:e}) at step {k}; F = {f}",
+            fnorm.abs()
+        )))
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Checks written once for pair and wall laws
+
+/// Where a check met a non-finite output (for its message).
+#[derive(Debug, Clone, Copy)]
+enum Site {
+    /// An edge case of the domain, evaluated with this dt \[s\].
+    Edge(f64),
+    /// Step `k` of a history sequence.
+    Step(usize),
+}
+
+/// A pair law ([`Pair`]) or a wall law ([`Wall`]) as the checks written once
+/// for both see it: its geometry, output and history, and the pieces in
+/// which the two kinds differ.
+trait Subject {
+    /// [`PairGeom`] or [`WallGeom`].
+    type Geom: Copy + fmt::Debug;
+    /// [`PairOut`] or [`BodyOut`].
+    type Out: Copy + PartialEq + fmt::Debug;
+    /// The law's history.
+    type History: History;
+    /// The zero output.
+    const ZERO: Self::Out;
+    /// What the energy check differentiates along (named in its messages):
+    /// d for a pair, the position for a wall.
+    const FD_ALONG: &'static str;
+    /// The coordinate of F = −∂U/∂(it) named in the energy check's messages.
+    const FD_WRT: &'static str;
+    /// F = `FD_SIGN` · ∂U/∂([`Self::FD_ALONG`]).
+    const FD_SIGN: f64;
+    /// The collision, as named in messages.
+    const COLLISION: &'static str;
+
+    fn cutoff(&self) -> f64;
+    fn eval(&self, g: &Self::Geom, h: &mut Self::History, dt: f64) -> Self::Out;
+    fn energy(&self, g: &Self::Geom) -> Option<f64>;
+    /// Why the output `o` at `g`, or the energy there, is not finite (`None`
+    /// when both are).
+    fn not_finite(&self, g: &Self::Geom, o: &Self::Out, site: Site) -> Option<String>;
+    /// One collision of `a` and `b` (`b` is ignored for a wall) with a fresh history.
+    fn collide(&self, a: Sphere, b: Sphere, cutoff: f64, dt: f64, budget: u32) -> Run;
+
+    /// Every component of `o` is finite.
+    fn finite(o: &Self::Out) -> bool;
+    /// The force of `o` \[N\] (on i for a pair).
+    fn force(o: &Self::Out) -> Vec3;
+    /// Surface gap of `g` \[m\].
+    fn gap(g: &Self::Geom) -> f64;
+    /// Contact normal of `g` (for the Coulomb bound).
+    fn normal(g: &Self::Geom) -> Vec3;
+    /// `g` moved to surface gap `gap` \[m\] (along n for a pair, along z for a wall).
+    fn at_gap(g: &Self::Geom, gap: f64) -> Self::Geom;
+    /// `g` with every velocity and spin zero.
+    fn at_rest(g: &Self::Geom) -> Self::Geom;
+    /// `g` with d (pair) or the position (wall) moved by `e` \[m\].
+    fn moved(g: &Self::Geom, e: Vec3) -> Self::Geom;
+    /// `g` perturbed by rounding: d or the position by `len` \[m\] per
+    /// component, velocities and spins by 4ε relative.
+    fn jiggled(g: &Self::Geom, len: f64) -> Self::Geom;
+    /// Length scale ℓ \[m\] of the energy check's finite differences at `g`;
+    /// `None` where the case is skipped.
+    fn fd_length(g: &Self::Geom, cutoff: f64, r_min: f64, fd_step: f64) -> Option<f64>;
+    /// The torque part of step `k` of [`compare_sequences`]: the transformed
+    /// output `t` against `want`, scaled by `o` and `t` at `g`, with the noise
+    /// floor from `p`, the output at the perturbed inputs.
+    #[allow(clippy::too_many_arguments)]
+    fn compare_torques(
+        what: &str,
+        k: usize,
+        g: &Self::Geom,
+        o: &Self::Out,
+        t: &Self::Out,
+        want: &Self::Out,
+        p: &Self::Out,
+        tol: f64,
+        tally: &Tally,
+    ) -> TestCaseResult;
+    /// The edge cases of the spec's domain.
+    fn edges(spec: &LawSpec, cutoff: f64) -> Vec<Self::Geom>;
+    /// Single geometries over the spec's domain.
+    fn geoms(spec: &LawSpec) -> impl Strategy<Value = Self::Geom>;
+    /// History sequences over the spec's domain.
+    fn sequences(spec: &LawSpec) -> impl Strategy<Value = Vec<(Self::Geom, f64)>>;
+    /// The spheres of a sampled collision case (bodies, speed, impact angle,
+    /// azimuth) at initial gap `g0` \[m\] (the second is unused for a wall).
+    fn place(c: &CollisionSpec, case: (Body, Body, f64, f64, f64), g0: f64) -> (Sphere, Sphere);
+}
+
+/// Runs `checks` on `law`, except those in [`LawSpec::skip`]; returns the
+/// outcomes or the first failure.
+fn run_checks<L>(law: &L, spec: &LawSpec, checks: &[CheckFn<L>]) -> Result<ConformanceReport, ConformanceError> {
     validate(spec)?;
-    for g in pair_edges(spec, law.cutoff()) {
+    let mut report = ConformanceReport::default();
+    for &(check, run) in checks {
+        if !spec.skip.contains(&check) {
+            report.outcomes.push(run(law, spec)?);
+        }
+    }
+    Ok(report)
+}
+
+/// The report, or a panic with the failure's explanation.
+#[track_caller]
+fn expect_report(r: Result<ConformanceReport, ConformanceError>) -> ConformanceReport {
+    match r {
+        Ok(r) => r,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+fn check_finite<S: Subject>(law: &S, spec: &LawSpec) -> CheckResult {
+    validate(spec)?;
+    for g in S::edges(spec, law.cutoff()) {
         for dt in [spec.dt, 0.0] {
-            let o = law.eval(&g, &mut L::History::default(), dt);
-            if !pair_out_finite(&o) {
-                return Err(err(Check::Finite, format!("non-finite output {o:?} at edge case (dt = {dt:e}) {g:#?}")));
-            }
-            if let Some(e) = law.energy(&g) {
-                if !e.is_finite() {
-                    return Err(err(Check::Finite, format!("non-finite energy {e} at edge case {g:#?}")));
-                }
+            let o = law.eval(&g, &mut S::History::default(), dt);
+            if let Some(m) = law.not_finite(&g, &o, Site::Edge(dt)) {
+                return Err(err(Check::Finite, m));
             }
         }
     }
-    let strat = pair_sequence(&spec.sample, spec.dt, spec.sequence_len);
+    let strat = S::sequences(spec);
     run_check(Check::Finite, spec, spec.cases, 0.0, strat, |seq, _| {
-        let mut h = L::History::default();
+        let mut h = S::History::default();
         for (k, (g, dt)) in seq.iter().enumerate() {
             let o = law.eval(g, &mut h, *dt);
-            if !pair_out_finite(&o) {
-                return Err(TestCaseError::fail(format!("non-finite output {o:?} at step {k}")));
-            }
-            if let Some(e) = law.energy(g) {
-                if !e.is_finite() {
-                    return Err(TestCaseError::fail(format!("non-finite energy {e} at step {k}")));
-                }
+            if let Some(m) = law.not_finite(g, &o, Site::Step(k)) {
+                return Err(TestCaseError::fail(m));
             }
         }
         Ok(())
     })
 }
 
-/// The output is exactly zero beyond `cutoff()`: for fresh histories and
-/// right after a history sequence (the pair separates).
-pub fn check_pair_cutoff<L: PairForce>(law: &L, spec: &LawSpec) -> CheckResult {
+fn check_cutoff<S: Subject>(law: &S, spec: &LawSpec) -> CheckResult {
     validate(spec)?;
     let cut = law.cutoff();
     let r_max = spec.sample.radius.1;
-    let strat = (pair_sequence(&spec.sample, spec.dt, spec.sequence_len), 0.0..=1.0f64);
+    let strat = (S::sequences(spec), 0.0..=1.0f64);
     run_check(Check::Cutoff, spec, spec.cases, 0.0, strat, |(seq, t), _| {
-        let mut h = L::History::default();
+        let mut h = S::History::default();
         for (g, dt) in &seq {
             law.eval(g, &mut h, *dt);
         }
         let (last, dt) = seq[seq.len() - 1];
         let base = if cut.is_finite() { cut } else { spec.sample.gap.0 };
         let gap = base + (1e-9 + t) * 2.0 * r_max;
-        let g = pair_from(last.n, gap, last.i, last.j);
-        if !(g.gap > cut) {
+        let g = S::at_gap(&last, gap);
+        if !(S::gap(&g) > cut) {
             return Err(TestCaseError::reject("rounding put the gap at the cutoff"));
         }
-        for (name, hist) in [("after history", &mut h), ("fresh history", &mut L::History::default())] {
+        for (name, hist) in [("after history", &mut h), ("fresh history", &mut S::History::default())] {
             let o = law.eval(&g, hist, dt);
-            if o != PairOut::ZERO {
+            if o != S::ZERO {
                 return Err(TestCaseError::fail(format!(
                     "non-zero output {o:?} at gap {:e} m beyond cutoff {cut:e} m ({name})",
-                    g.gap
+                    S::gap(&g)
                 )));
             }
         }
@@ -867,40 +943,307 @@ pub fn check_pair_cutoff<L: PairForce>(law: &L, spec: &LawSpec) -> CheckResult {
 /// image shift…). A law whose output is a near-cancelling sum (elastic and
 /// damping forces at the end of a restitution) amplifies such rounding, so
 /// each step also evaluates the law at the original inputs perturbed by the
-/// rounding length `noise(g)` \[m\] (velocities and spins by 4ε), and allows
+/// rounding length `noise(g)` \[m\] (of d for a pair, of the position for a
+/// sphere on the substrate; velocities and spins by 4ε), and allows
 /// `NOISE_FACTOR` (8) times that response on top of `tol`·scale.
 #[allow(clippy::too_many_arguments)]
-fn compare_pair_sequences<L: PairForce>(
-    law: &L,
-    seq: &[(PairGeom, f64)],
-    transform: impl Fn(&PairGeom) -> PairGeom,
-    expect: impl Fn(&PairOut) -> PairOut,
-    noise: impl Fn(&PairGeom) -> f64,
+fn compare_sequences<S: Subject>(
+    law: &S,
+    seq: &[(S::Geom, f64)],
+    transform: impl Fn(&S::Geom) -> S::Geom,
+    expect: impl Fn(&S::Out) -> S::Out,
+    noise: impl Fn(&S::Geom) -> f64,
     what: &str,
     tol: f64,
     tally: &Tally,
 ) -> TestCaseResult {
-    let mut h1 = L::History::default();
-    let mut h2 = L::History::default();
+    let mut h1 = S::History::default();
+    let mut h2 = S::History::default();
     for (k, (g, dt)) in seq.iter().enumerate() {
         let mut hp = h1;
-        let p = law.eval(&jiggle_pair(g, noise(g)), &mut hp, *dt);
+        let p = law.eval(&S::jiggled(g, noise(g)), &mut hp, *dt);
         let o = law.eval(g, &mut h1, *dt);
         let t = law.eval(&transform(g), &mut h2, *dt);
         let want = expect(&o);
-        let fs = o.force.length().max(t.force.length());
-        let ts = torque_scale(&o, g.dist).max(torque_scale(&t, g.dist));
-        let nf = NOISE_FACTOR * (p.force - o.force).length();
-        let nt = NOISE_FACTOR * (p.torque_i - o.torque_i).length().max((p.torque_j - o.torque_j).length());
-        close(&format!("{what}: force"), k, t.force, want.force, fs, tol, nf, tally)?;
-        close(&format!("{what}: torque on i"), k, t.torque_i, want.torque_i, ts, tol, nt, tally)?;
-        close(&format!("{what}: torque on j"), k, t.torque_j, want.torque_j, ts, tol, nt, tally)?;
+        let (fo, ft) = (S::force(&o), S::force(&t));
+        let fs = fo.length().max(ft.length());
+        let nf = NOISE_FACTOR * (S::force(&p) - fo).length();
+        close(&format!("{what}: force"), k, ft, S::force(&want), fs, tol, nf, tally)?;
+        S::compare_torques(what, k, g, &o, &t, &want, &p, tol, tally)?;
     }
     Ok(())
 }
 
-fn eps4(x: f64) -> f64 {
-    4.0 * f64::EPSILON * x
+fn check_energy<S: Subject>(law: &S, spec: &LawSpec) -> CheckResult {
+    validate(spec)?;
+    let cut = law.cutoff();
+    let r_min = spec.sample.radius.0;
+    let strat = S::geoms(spec);
+    let evaluated = Cell::new(0u32);
+    let out = run_check(Check::Energy, spec, spec.cases, spec.fd_rel_tol, strat, |g, tally| {
+        let g = S::at_rest(&g);
+        if law.energy(&g).is_none() {
+            return Ok(());
+        }
+        let Some(l) = S::fd_length(&g, cut, r_min, spec.fd_step) else {
+            return Ok(());
+        };
+        let h = spec.fd_step * l;
+        let mut fd = Vec3::ZERO;
+        let mut floor = 0.0;
+        for k in 0..3 {
+            let mut e = Vec3::ZERO;
+            e[k] = h;
+            let (Some(up), Some(dn)) = (law.energy(&S::moved(&g, e)), law.energy(&S::moved(&g, -e))) else {
+                return Err(TestCaseError::fail(format!("energy() is Some at {} but None next to it", S::FD_ALONG)));
+            };
+            fd[k] = S::FD_SIGN * (up - dn) / (2.0 * h);
+            floor += 8.0 * f64::EPSILON * (up.abs() + dn.abs()) / (2.0 * h);
+        }
+        let f = S::force(&law.eval(&g, &mut S::History::default(), 0.0));
+        let diff = (fd - f).length();
+        let allowed = spec.fd_rel_tol * f.length() + floor;
+        evaluated.set(evaluated.get() + 1);
+        tally.record(rel(diff, f.length().max(floor / spec.fd_rel_tol.max(f64::MIN_POSITIVE))));
+        if diff <= allowed {
+            Ok(())
+        } else {
+            Err(TestCaseError::fail(format!(
+                "force {f} but -dU/d{} by central differences (h = {h:e} m) = {fd}; |difference| = {diff:e} > \
+                 allowed {allowed:e} (rel {} + rounding floor {floor:e})",
+                S::FD_WRT,
+                spec.fd_rel_tol
+            )))
+        }
+    })?;
+    Ok(CheckOutcome { cases: evaluated.get(), ..out })
+}
+
+fn check_friction<S: Subject>(law: &S, spec: &LawSpec) -> CheckResult {
+    validate(spec)?;
+    let Some(mu) = spec.friction else {
+        return Ok(CheckOutcome { check: Check::Friction, cases: 0, worst: 0.0, tolerance: 1.0 });
+    };
+    let strat = S::sequences(spec);
+    run_check(Check::Friction, spec, spec.cases, 1.0 + spec.friction_tol, strat, |seq, tally| {
+        let mut h = S::History::default();
+        for (k, (g, dt)) in seq.iter().enumerate() {
+            let o = law.eval(g, &mut h, *dt);
+            friction_case(mu, spec.friction_tol, S::force(&o), S::normal(g), k, tally)?;
+        }
+        Ok(())
+    })
+}
+
+fn check_zero_dt<S: Subject>(law: &S, spec: &LawSpec) -> CheckResult {
+    validate(spec)?;
+    let strat = S::sequences(spec);
+    run_check(Check::ZeroDt, spec, spec.cases, 0.0, strat, |seq, _| {
+        let mut h = S::History::default();
+        for (k, (g, dt)) in seq.iter().enumerate() {
+            let before = h;
+            let o1 = law.eval(g, &mut h, 0.0);
+            if h != before {
+                return Err(TestCaseError::fail(format!(
+                    "dt = 0 changed the history at step {k}: {before:?} -> {h:?}"
+                )));
+            }
+            let o2 = law.eval(g, &mut h, 0.0);
+            if !S::finite(&o1) || o1 != o2 {
+                return Err(TestCaseError::fail(format!(
+                    "dt = 0 output not finite/repeatable at step {k}: {o1:?} vs {o2:?}"
+                )));
+            }
+            law.eval(g, &mut h, *dt);
+        }
+        Ok(())
+    })
+}
+
+fn check_collision<S: Subject>(law: &S, spec: &LawSpec) -> CheckResult {
+    validate(spec)?;
+    let Some(c) = spec.collision else {
+        return Ok(CheckOutcome { check: Check::Collision, cases: 0, worst: 0.0, tolerance: 0.0 });
+    };
+    let cut = law.cutoff();
+    let r_min = spec.sample.radius.0;
+    run_check(Check::Collision, spec, c.cases, c.energy_tol, collision_strategy(spec), |case, tally| {
+        let g0 = cut.max(0.0) + 1e-6 * r_min;
+        let (a, b) = S::place(&c, case, g0);
+        let make = |dt, budget| law.collide(a, b, cut, dt, budget);
+        let r = collision_energy_change(make, spec.dt, c.steps_per_contact).map_err(TestCaseError::fail)?;
+        judge_collision(&r, tally, c.energy_tol, S::COLLISION)
+    })
+}
+
+// ---------------------------------------------------------------------------
+// Pair checks
+
+/// A pair law as a [`Subject`].
+struct Pair<'a, L>(&'a L);
+
+impl<L: PairForce> Subject for Pair<'_, L> {
+    type Geom = PairGeom;
+    type Out = PairOut;
+    type History = L::History;
+    const ZERO: PairOut = PairOut::ZERO;
+    const FD_ALONG: &'static str = "d";
+    const FD_WRT: &'static str = "x_i";
+    // F_i = -dU/dx_i = +dU/dd
+    const FD_SIGN: f64 = 1.0;
+    const COLLISION: &'static str = "pair collision";
+
+    fn cutoff(&self) -> f64 {
+        self.0.cutoff()
+    }
+    fn eval(&self, g: &PairGeom, h: &mut L::History, dt: f64) -> PairOut {
+        self.0.eval(g, h, dt)
+    }
+    fn energy(&self, g: &PairGeom) -> Option<f64> {
+        self.0.energy(g)
+    }
+    fn not_finite(&self, g: &PairGeom, o: &PairOut, site: Site) -> Option<String> {
+        if !pair_out_finite(o) {
+            return Some(match site {
+                Site::Edge(dt) => format!("non-finite output {o:?} at edge case (dt = {dt:e}) {g:#?}"),
+                Site::Step(k) => format!("non-finite output {o:?} at step {k}"),
+            });
+        }
+        let e = self.0.energy(g).filter(|e| !e.is_finite())?;
+        Some(match site {
+            Site::Edge(_) => format!("non-finite energy {e} at edge case {g:#?}"),
+            Site::Step(k) => format!("non-finite energy {e} at step {k}"),
+        })
+    }
+    fn collide(&self, a: Sphere, b: Sphere, cutoff: f64, dt: f64, budget: u32) -> Run {
+        collide(PairBody(self.0, L::History::default()), a, b, false, cutoff, dt, budget)
+    }
+
+    fn finite(o: &PairOut) -> bool {
+        pair_out_finite(o)
+    }
+    fn force(o: &PairOut) -> Vec3 {
+        o.force
+    }
+    fn gap(g: &PairGeom) -> f64 {
+        g.gap
+    }
+    fn normal(g: &PairGeom) -> Vec3 {
+        g.n
+    }
+    fn at_gap(g: &PairGeom, gap: f64) -> PairGeom {
+        pair_from(g.n, gap, g.i, g.j)
+    }
+    fn at_rest(g: &PairGeom) -> PairGeom {
+        let bi = with_kinematics(&g.i, Vec3::ZERO, Vec3::ZERO);
+        let bj = with_kinematics(&g.j, Vec3::ZERO, Vec3::ZERO);
+        PairGeom::new(g.d, bi, bj)
+    }
+    fn moved(g: &PairGeom, e: Vec3) -> PairGeom {
+        PairGeom::new(g.d + e, g.i, g.j)
+    }
+    fn jiggled(g: &PairGeom, len: f64) -> PairGeom {
+        jiggle_pair(g, len)
+    }
+    fn fd_length(g: &PairGeom, cutoff: f64, r_min: f64, _: f64) -> Option<f64> {
+        // |d| is a length scale too: U(|d|) curves as 1/|d| across d
+        let l = fd_scale(g.gap, cutoff, r_min).min(g.dist);
+        if !(l > 0.0) {
+            None
+        } else {
+            Some(l)
+        }
+    }
+    fn compare_torques(
+        what: &str,
+        k: usize,
+        g: &PairGeom,
+        o: &PairOut,
+        t: &PairOut,
+        want: &PairOut,
+        p: &PairOut,
+        tol: f64,
+        tally: &Tally,
+    ) -> TestCaseResult {
+        let ts = torque_scale(o, g.dist).max(torque_scale(t, g.dist));
+        let nt = NOISE_FACTOR * (p.torque_i - o.torque_i).length().max((p.torque_j - o.torque_j).length());
+        close(&format!("{what}: torque on i"), k, t.torque_i, want.torque_i, ts, tol, nt, tally)?;
+        close(&format!("{what}: torque on j"), k, t.torque_j, want.torque_j, ts, tol, nt, tally)
+    }
+    fn edges(spec: &LawSpec, cutoff: f64) -> Vec<PairGeom> {
+        pair_edges(spec, cutoff)
+    }
+    fn geoms(spec: &LawSpec) -> impl Strategy<Value = PairGeom> {
+        pair_geom(&spec.sample)
+    }
+    fn sequences(spec: &LawSpec) -> impl Strategy<Value = Vec<(PairGeom, f64)>> {
+        pair_sequence(&spec.sample, spec.dt, spec.sequence_len)
+    }
+    fn place(c: &CollisionSpec, (bi, bj, v, angle, phi): (Body, Body, f64, f64, f64), g0: f64) -> (Sphere, Sphere) {
+        let dir = Vec3::new(angle.cos(), angle.sin() * phi.cos(), angle.sin() * phi.sin());
+        let mt = bi.mass + bj.mass;
+        let a = Sphere::new(&bi, Vec3::ZERO, dir * (v * bj.mass / mt), c.inertia_factor);
+        let b = Sphere::new(&bj, Vec3::X * (bi.radius + bj.radius + g0), -dir * (v * bi.mass / mt), c.inertia_factor);
+        (a, b)
+    }
+}
+
+/// Runs every applicable check on a pair law (except those in
+/// [`LawSpec::skip`]); returns the outcomes or the first failure.
+pub fn check_pair_law<L: PairForce>(law: &L, spec: &LawSpec) -> Result<ConformanceReport, ConformanceError> {
+    let checks: [CheckFn<L>; 11] = [
+        (Check::Finite, check_pair_finite),
+        (Check::Cutoff, check_pair_cutoff),
+        (Check::Newton3, check_pair_newton),
+        (Check::AngularMomentum, check_pair_angular_momentum),
+        (Check::Rotation, check_pair_invariance),
+        (Check::Translation, check_pair_translation),
+        (Check::PeriodicImage, check_pair_periodic),
+        (Check::Energy, check_pair_energy),
+        (Check::Friction, check_pair_friction),
+        (Check::Collision, check_pair_collision),
+        (Check::ZeroDt, check_pair_zero_dt),
+    ];
+    run_checks(law, spec, &checks)
+}
+
+/// [`check_pair_law`], panicking with the failure's explanation.
+#[track_caller]
+pub fn assert_pair_law<L: PairForce>(law: &L, spec: &LawSpec) -> ConformanceReport {
+    expect_report(check_pair_law(law, spec))
+}
+
+fn pair_edges(spec: &LawSpec, cutoff: f64) -> Vec<PairGeom> {
+    let s = &spec.sample;
+    let v = s.max_speed;
+    let w = s.max_omega;
+    let mut out = Vec::new();
+    for &(ri, rj) in &[(s.radius.0, s.radius.0), (s.radius.0, s.radius.1), (s.radius.1, s.radius.1)] {
+        for dist in edge_distances(s, ri + rj, cutoff) {
+            for &(vel, omega) in &[(Vec3::ZERO, Vec3::ZERO), (Vec3::splat(v), Vec3::splat(w))] {
+                let bi = Body { radius: ri, mass: sphere_mass(s.density, ri), vel, omega, species: 0 };
+                let bj = Body { vel: -vel, omega: -omega, radius: rj, mass: sphere_mass(s.density, rj), species: 0 };
+                let dist = dist.max(0.0);
+                out.push(PairGeom::new(Vec3::new(0.6, 0.0, 0.8) * dist, bi, bj));
+                out.push(PairGeom::new(Vec3::Z * dist, bi, bj));
+            }
+        }
+    }
+    out
+}
+
+/// Finite output (and energy) for every sampled input, fresh and along
+/// history sequences, and at the domain's edges (extreme gaps, gap 0,
+/// one-ulp overlap and gap, the cutoff, extreme radii and speeds, centres
+/// coincident when the gap range reaches −(r_i + r_j)), with `dt` and 0.
+pub fn check_pair_finite<L: PairForce>(law: &L, spec: &LawSpec) -> CheckResult {
+    check_finite(&Pair(law), spec)
+}
+
+/// The output is exactly zero beyond `cutoff()`: for fresh histories and
+/// right after a history sequence (the pair separates).
+pub fn check_pair_cutoff<L: PairForce>(law: &L, spec: &LawSpec) -> CheckResult {
+    check_cutoff(&Pair(law), spec)
 }
 
 /// Newton's third law: the swapped pair ([`PairGeom::swapped`], own fresh
@@ -909,8 +1252,8 @@ pub fn check_pair_newton<L: PairForce>(law: &L, spec: &LawSpec) -> CheckResult {
     validate(spec)?;
     let strat = pair_sequence(&spec.sample, spec.dt, spec.sequence_len);
     run_check(Check::Newton3, spec, spec.cases, spec.rel_tol, strat, |seq, tally| {
-        compare_pair_sequences(
-            law,
+        compare_sequences(
+            &Pair(law),
             &seq,
             PairGeom::swapped,
             |o| PairOut { force: -o.force, torque_i: o.torque_j, torque_j: o.torque_i },
@@ -954,8 +1297,8 @@ pub fn check_pair_invariance<L: PairForce>(law: &L, spec: &LawSpec) -> CheckResu
     let strat = (pair_sequence(&spec.sample, spec.dt, spec.sequence_len), 0.0..(2.0 * PI));
     run_check(Check::Rotation, spec, spec.cases, spec.rel_tol, strat, |(seq, angle), tally| {
         let q = glam::DQuat::from_rotation_z(angle);
-        compare_pair_sequences(
-            law,
+        compare_sequences(
+            &Pair(law),
             &seq,
             |g| rotate_pair(g, q),
             |o| PairOut { force: q * o.force, torque_i: q * o.torque_i, torque_j: q * o.torque_j },
@@ -977,8 +1320,8 @@ pub fn check_pair_translation<L: PairForce>(law: &L, spec: &LawSpec) -> CheckRes
     let l = pair_domain(spec).lx();
     let strat = (pair_sequence(&spec.sample, spec.dt, spec.sequence_len), vector(l), vector(l));
     run_check(Check::Translation, spec, spec.cases, spec.rel_tol, strat, |(seq, xi, shift), tally| {
-        compare_pair_sequences(
-            law,
+        compare_sequences(
+            &Pair(law),
             &seq,
             |g| {
                 let (a, b) = (xi + shift, xi + g.d + shift);
@@ -1004,8 +1347,8 @@ pub fn check_pair_periodic<L: PairForce>(law: &L, spec: &LawSpec) -> CheckResult
     let strat = (pair_sequence(&spec.sample, spec.dt, spec.sequence_len), (-3i32..=3, -3i32..=3, -3i32..=3));
     run_check(Check::PeriodicImage, spec, spec.cases, spec.rel_tol, strat, |(seq, (kx, ky, kz)), tally| {
         let shift = Vec3::new(kx as f64 * dom.lx(), ky as f64 * dom.ly(), dom.lz().map_or(0.0, |lz| kz as f64 * lz));
-        compare_pair_sequences(
-            law,
+        compare_sequences(
+            &Pair(law),
             &seq,
             |g| PairGeom::new(dom.min_image(g.d + shift), g.i, g.j),
             |o| *o,
@@ -1017,82 +1360,12 @@ pub fn check_pair_periodic<L: PairForce>(law: &L, spec: &LawSpec) -> CheckResult
     })
 }
 
-fn fd_scale(gap: f64, cutoff: f64, r_min: f64) -> f64 {
-    let mut l = gap.abs().min(r_min);
-    if cutoff.is_finite() {
-        l = l.min((gap - cutoff).abs());
-    }
-    l
-}
-
 /// F = −∂U/∂x_i = ∂U/∂d by central differences in each component of d,
 /// for spheres at rest with fresh history (the conservative part). Cases
 /// whose `energy()` is `None` are skipped; if every case is, the check
 /// reports 0 cases.
 pub fn check_pair_energy<L: PairForce>(law: &L, spec: &LawSpec) -> CheckResult {
-    validate(spec)?;
-    let cut = law.cutoff();
-    let r_min = spec.sample.radius.0;
-    let strat = pair_geom(&spec.sample);
-    let evaluated = Cell::new(0u32);
-    let out = run_check(Check::Energy, spec, spec.cases, spec.fd_rel_tol, strat, |g, tally| {
-        let bi = with_kinematics(&g.i, Vec3::ZERO, Vec3::ZERO);
-        let bj = with_kinematics(&g.j, Vec3::ZERO, Vec3::ZERO);
-        let g = PairGeom::new(g.d, bi, bj);
-        if law.energy(&g).is_none() {
-            return Ok(());
-        }
-        // |d| is a length scale too: U(|d|) curves as 1/|d| across d
-        let l = fd_scale(g.gap, cut, r_min).min(g.dist);
-        if !(l > 0.0) {
-            return Ok(());
-        }
-        let h = spec.fd_step * l;
-        let mut fd = Vec3::ZERO;
-        let mut floor = 0.0;
-        for k in 0..3 {
-            let mut e = Vec3::ZERO;
-            e[k] = h;
-            let up = law.energy(&PairGeom::new(g.d + e, bi, bj));
-            let dn = law.energy(&PairGeom::new(g.d - e, bi, bj));
-            let (Some(up), Some(dn)) = (up, dn) else {
-                return Err(TestCaseError::fail("energy() is Some at d but None next to it"));
-            };
-            // F_i = -dU/dx_i = +dU/dd
-            fd[k] = (up - dn) / (2.0 * h);
-            floor += 8.0 * f64::EPSILON * (up.abs() + dn.abs()) / (2.0 * h);
-        }
-        let f = law.eval(&g, &mut L::History::default(), 0.0).force;
-        let diff = (fd - f).length();
-        let allowed = spec.fd_rel_tol * f.length() + floor;
-        evaluated.set(evaluated.get() + 1);
-        tally.record(rel(diff, f.length().max(floor / spec.fd_rel_tol.max(f64::MIN_POSITIVE))));
-        if diff <= allowed {
-            Ok(())
-        } else {
-            Err(TestCaseError::fail(format!(
-                "force {f} but -dU/dx_i by central differences (h = {h:e} m) = {fd}; |difference| = {diff:e} > \
-                 allowed {allowed:e} (rel {} + rounding floor {floor:e})",
-                spec.fd_rel_tol
-            )))
-        }
-    })?;
-    Ok(CheckOutcome { cases: evaluated.get(), ..out })
-}
-
-fn friction_case(mu: f64, tol: f64, f: Vec3, n: Vec3, k: usize, tally: &Tally) -> TestCaseResult {
-    let fnorm = f.dot(n);
-    let ft = (f - fnorm * n).length();
-    let bound = mu * fnorm.abs() * (1.0 + tol) + 4.0 * f64::EPSILON * f.length();
-    tally.record(rel(ft, mu * fnorm.abs()));
-    if ft <= bound {
-        Ok(())
-    } else {
-        Err(TestCaseError::fail(format!(
-            "|F_t| = {ft:e} N exceeds mu |F_n| = {mu} * {:e} N (bound {bound:e}) at step {k}; F = {f}",
-            fnorm.abs()
-        )))
-    }
+    check_energy(&Pair(law), spec)
 }
 
 /// Coulomb bound |F_t| ≤ μ|F_n| at every evaluation of history sequences
@@ -1100,46 +1373,13 @@ fn friction_case(mu: f64, tol: f64, f: Vec3, n: Vec3, k: usize, tally: &Tally) -
 /// (0 cases). Apply it to the frictional law alone, not to a tuple with
 /// non-contact normal forces.
 pub fn check_pair_friction<L: PairForce>(law: &L, spec: &LawSpec) -> CheckResult {
-    validate(spec)?;
-    let Some(mu) = spec.friction else {
-        return Ok(CheckOutcome { check: Check::Friction, cases: 0, worst: 0.0, tolerance: 1.0 });
-    };
-    let strat = pair_sequence(&spec.sample, spec.dt, spec.sequence_len);
-    run_check(Check::Friction, spec, spec.cases, 1.0 + spec.friction_tol, strat, |seq, tally| {
-        let mut h = L::History::default();
-        for (k, (g, dt)) in seq.iter().enumerate() {
-            let o = law.eval(g, &mut h, *dt);
-            friction_case(mu, spec.friction_tol, o.force, g.n, k, tally)?;
-        }
-        Ok(())
-    })
+    check_friction(&Pair(law), spec)
 }
 
 /// `dt = 0` leaves the history unchanged (bitwise, `==`) and gives a finite,
 /// repeatable output: checked before every step of history sequences.
 pub fn check_pair_zero_dt<L: PairForce>(law: &L, spec: &LawSpec) -> CheckResult {
-    validate(spec)?;
-    let strat = pair_sequence(&spec.sample, spec.dt, spec.sequence_len);
-    run_check(Check::ZeroDt, spec, spec.cases, 0.0, strat, |seq, _| {
-        let mut h = L::History::default();
-        for (k, (g, dt)) in seq.iter().enumerate() {
-            let before = h;
-            let o1 = law.eval(g, &mut h, 0.0);
-            if h != before {
-                return Err(TestCaseError::fail(format!(
-                    "dt = 0 changed the history at step {k}: {before:?} -> {h:?}"
-                )));
-            }
-            let o2 = law.eval(g, &mut h, 0.0);
-            if !pair_out_finite(&o1) || o1 != o2 {
-                return Err(TestCaseError::fail(format!(
-                    "dt = 0 output not finite/repeatable at step {k}: {o1:?} vs {o2:?}"
-                )));
-            }
-            law.eval(g, &mut h, *dt);
-        }
-        Ok(())
-    })
+    check_zero_dt(&Pair(law), spec)
 }
 
 // ---------------------------------------------------------------------------
@@ -1156,6 +1396,11 @@ struct Sphere {
 }
 
 impl Sphere {
+    /// The sphere of `b` (radius, mass, spin) at `x` with velocity `v`, and
+    /// moment of inertia `inertia_factor` · m r².
+    fn new(b: &Body, x: Vec3, v: Vec3, inertia_factor: f64) -> Self {
+        Self { x, v, w: b.omega, r: b.radius, m: b.mass, inertia: inertia_factor * b.mass * b.radius * b.radius }
+    }
     fn body(&self) -> Body {
         Body { radius: self.r, mass: self.m, vel: self.v, omega: self.w, species: 0 }
     }
@@ -1315,52 +1560,115 @@ fn judge_collision(r: &Resolved, tally: &Tally, tol: f64, what: &str) -> TestCas
 /// dt from the measured contact duration. Final kinetic + rotational energy
 /// (+ `energy()` if `Some`) ≤ initial · (1 + energy_tol).
 pub fn check_pair_collision<L: PairForce>(law: &L, spec: &LawSpec) -> CheckResult {
-    validate(spec)?;
-    let Some(c) = spec.collision else {
-        return Ok(CheckOutcome { check: Check::Collision, cases: 0, worst: 0.0, tolerance: 0.0 });
-    };
-    let cut = law.cutoff();
-    let r_min = spec.sample.radius.0;
-    run_check(
-        Check::Collision,
-        spec,
-        c.cases,
-        c.energy_tol,
-        collision_strategy(spec),
-        |(bi, bj, v, angle, phi), tally| {
-            let g0 = cut.max(0.0) + 1e-6 * r_min;
-            let dir = Vec3::new(angle.cos(), angle.sin() * phi.cos(), angle.sin() * phi.sin());
-            let mt = bi.mass + bj.mass;
-            let a = Sphere {
-                x: Vec3::ZERO,
-                v: dir * (v * bj.mass / mt),
-                w: bi.omega,
-                r: bi.radius,
-                m: bi.mass,
-                inertia: c.inertia_factor * bi.mass * bi.radius * bi.radius,
-            };
-            let b = Sphere {
-                x: Vec3::X * (bi.radius + bj.radius + g0),
-                v: -dir * (v * bi.mass / mt),
-                w: bj.omega,
-                r: bj.radius,
-                m: bj.mass,
-                inertia: c.inertia_factor * bj.mass * bj.radius * bj.radius,
-            };
-            let make = |dt, budget| collide(PairBody(law, L::History::default()), a, b, false, cut, dt, budget);
-            let r = collision_energy_change(make, spec.dt, c.steps_per_contact).map_err(TestCaseError::fail)?;
-            judge_collision(&r, tally, c.energy_tol, "pair collision")
-        },
-    )
+    check_collision(&Pair(law), spec)
 }
 
 // ---------------------------------------------------------------------------
 // Wall checks
 
+/// A wall law as a [`Subject`].
+struct Wall<'a, W>(&'a W);
+
+impl<W: WallForce> Subject for Wall<'_, W> {
+    type Geom = WallGeom;
+    type Out = BodyOut;
+    type History = W::History;
+    const ZERO: BodyOut = BodyOut::ZERO;
+    const FD_ALONG: &'static str = "pos";
+    const FD_WRT: &'static str = "x";
+    const FD_SIGN: f64 = -1.0;
+    const COLLISION: &'static str = "wall collision";
+
+    fn cutoff(&self) -> f64 {
+        self.0.cutoff()
+    }
+    fn eval(&self, g: &WallGeom, h: &mut W::History, dt: f64) -> BodyOut {
+        self.0.eval(g, h, dt)
+    }
+    fn energy(&self, g: &WallGeom) -> Option<f64> {
+        self.0.energy(g)
+    }
+    fn not_finite(&self, g: &WallGeom, o: &BodyOut, site: Site) -> Option<String> {
+        let e = self.0.energy(g).unwrap_or(0.0);
+        if body_out_finite(o) && e.is_finite() {
+            return None;
+        }
+        Some(match site {
+            Site::Edge(_) => format!("non-finite output {o:?} / energy {e} at {g:#?}"),
+            Site::Step(k) => format!("non-finite output {o:?} / energy {e} at step {k}"),
+        })
+    }
+    fn collide(&self, a: Sphere, b: Sphere, cutoff: f64, dt: f64, budget: u32) -> Run {
+        collide(WallBody(self.0, W::History::default()), a, b, true, cutoff, dt, budget)
+    }
+
+    fn finite(o: &BodyOut) -> bool {
+        body_out_finite(o)
+    }
+    fn force(o: &BodyOut) -> Vec3 {
+        o.force
+    }
+    fn gap(g: &WallGeom) -> f64 {
+        g.gap
+    }
+    fn normal(_: &WallGeom) -> Vec3 {
+        Vec3::NEG_Z
+    }
+    fn at_gap(g: &WallGeom, gap: f64) -> WallGeom {
+        WallGeom::new(Vec3::new(g.pos.x, g.pos.y, (g.body.radius + gap).max(0.0)), g.body)
+    }
+    fn at_rest(g: &WallGeom) -> WallGeom {
+        WallGeom::new(g.pos, with_kinematics(&g.body, Vec3::ZERO, Vec3::ZERO))
+    }
+    fn moved(g: &WallGeom, e: Vec3) -> WallGeom {
+        WallGeom::new(g.pos + e, g.body)
+    }
+    fn jiggled(g: &WallGeom, len: f64) -> WallGeom {
+        WallGeom::new(jiggle(g.pos, len), jiggle_body(&g.body))
+    }
+    fn fd_length(g: &WallGeom, cutoff: f64, r_min: f64, fd_step: f64) -> Option<f64> {
+        let l = fd_scale(g.gap, cutoff, r_min);
+        if !(l > 0.0) || g.pos.z <= 2.0 * fd_step * l {
+            None
+        } else {
+            Some(l)
+        }
+    }
+    fn compare_torques(
+        what: &str,
+        k: usize,
+        g: &WallGeom,
+        o: &BodyOut,
+        t: &BodyOut,
+        want: &BodyOut,
+        p: &BodyOut,
+        tol: f64,
+        tally: &Tally,
+    ) -> TestCaseResult {
+        let ts = (o.force.length() * g.body.radius + o.torque.length())
+            .max(t.force.length() * g.body.radius + t.torque.length());
+        let nt = NOISE_FACTOR * (p.torque - o.torque).length();
+        close(&format!("{what}: torque"), k, t.torque, want.torque, ts, tol, nt, tally)
+    }
+    fn edges(spec: &LawSpec, cutoff: f64) -> Vec<WallGeom> {
+        wall_edges(spec, cutoff)
+    }
+    fn geoms(spec: &LawSpec) -> impl Strategy<Value = WallGeom> {
+        wall_geom(&spec.sample, wall_width(spec))
+    }
+    fn sequences(spec: &LawSpec) -> impl Strategy<Value = Vec<(WallGeom, f64)>> {
+        wall_sequence(&spec.sample, wall_width(spec), spec.dt, spec.sequence_len)
+    }
+    fn place(c: &CollisionSpec, (bi, _, v, angle, phi): (Body, Body, f64, f64, f64), g0: f64) -> (Sphere, Sphere) {
+        let dir = Vec3::new(angle.sin() * phi.cos(), angle.sin() * phi.sin(), -angle.cos());
+        let a = Sphere::new(&bi, Vec3::new(0.0, 0.0, bi.radius + g0), dir * v, c.inertia_factor);
+        (a, a)
+    }
+}
+
 /// Runs every applicable check on a wall law (except those in
 /// [`LawSpec::skip`]); returns the outcomes or the first failure.
 pub fn check_wall_law<W: WallForce>(law: &W, spec: &LawSpec) -> Result<ConformanceReport, ConformanceError> {
-    validate(spec)?;
     let checks: [CheckFn<W>; 9] = [
         (Check::Finite, check_wall_finite),
         (Check::Cutoff, check_wall_cutoff),
@@ -1372,22 +1680,13 @@ pub fn check_wall_law<W: WallForce>(law: &W, spec: &LawSpec) -> Result<Conforman
         (Check::Collision, check_wall_collision),
         (Check::ZeroDt, check_wall_zero_dt),
     ];
-    let mut report = ConformanceReport::default();
-    for (check, run) in checks {
-        if !spec.skip.contains(&check) {
-            report.outcomes.push(run(law, spec)?);
-        }
-    }
-    Ok(report)
+    run_checks(law, spec, &checks)
 }
 
 /// [`check_wall_law`], panicking with the failure's explanation.
 #[track_caller]
 pub fn assert_wall_law<W: WallForce>(law: &W, spec: &LawSpec) -> ConformanceReport {
-    match check_wall_law(law, spec) {
-        Ok(r) => r,
-        Err(e) => panic!("{e}"),
-    }
+    expect_report(check_wall_law(law, spec))
 }
 
 fn body_out_finite(o: &BodyOut) -> bool {
@@ -1398,117 +1697,30 @@ fn wall_width(spec: &LawSpec) -> f64 {
     wall_domain(spec).lx().min(wall_domain(spec).ly())
 }
 
+fn wall_edges(spec: &LawSpec, cutoff: f64) -> Vec<WallGeom> {
+    let s = &spec.sample;
+    let mut out = Vec::new();
+    for &r in &[s.radius.0, s.radius.1] {
+        for z in edge_distances(s, r, cutoff) {
+            for &(vel, omega) in &[(Vec3::ZERO, Vec3::ZERO), (Vec3::splat(s.max_speed), Vec3::splat(s.max_omega))] {
+                let b = Body { radius: r, mass: sphere_mass(s.density, r), vel, omega, species: 0 };
+                out.push(WallGeom::new(Vec3::new(0.0, 0.0, z.max(0.0)), b));
+            }
+        }
+    }
+    out
+}
+
 /// Finite output (and energy) for sampled inputs, along sequences and at
 /// the edges (extreme gaps, gap 0, one-ulp overlap and gap, the cutoff,
 /// centre on the plane when the gap range reaches −r).
 pub fn check_wall_finite<W: WallForce>(law: &W, spec: &LawSpec) -> CheckResult {
-    validate(spec)?;
-    let s = &spec.sample;
-    let cut = law.cutoff();
-    for &r in &[s.radius.0, s.radius.1] {
-        let mut zs = vec![r + s.gap.0, r + s.gap.1];
-        for g in [0.0, cut] {
-            if g.is_finite() && g >= s.gap.0 && g <= s.gap.1 {
-                zs.push(r + g);
-            }
-        }
-        for z in [ulp_down(r), ulp_up(r)] {
-            if z - r >= s.gap.0 && z - r <= s.gap.1 {
-                zs.push(z);
-            }
-        }
-        for &z in &zs {
-            for &(vel, omega) in &[(Vec3::ZERO, Vec3::ZERO), (Vec3::splat(s.max_speed), Vec3::splat(s.max_omega))] {
-                let b = Body { radius: r, mass: sphere_mass(s.density, r), vel, omega, species: 0 };
-                let g = WallGeom::new(Vec3::new(0.0, 0.0, z.max(0.0)), b);
-                for dt in [spec.dt, 0.0] {
-                    let o = law.eval(&g, &mut W::History::default(), dt);
-                    let e = law.energy(&g).unwrap_or(0.0);
-                    if !body_out_finite(&o) || !e.is_finite() {
-                        return Err(err(Check::Finite, format!("non-finite output {o:?} / energy {e} at {g:#?}")));
-                    }
-                }
-            }
-        }
-    }
-    let strat = wall_sequence(&spec.sample, wall_width(spec), spec.dt, spec.sequence_len);
-    run_check(Check::Finite, spec, spec.cases, 0.0, strat, |seq, _| {
-        let mut h = W::History::default();
-        for (k, (g, dt)) in seq.iter().enumerate() {
-            let o = law.eval(g, &mut h, *dt);
-            let e = law.energy(g).unwrap_or(0.0);
-            if !body_out_finite(&o) || !e.is_finite() {
-                return Err(TestCaseError::fail(format!("non-finite output {o:?} / energy {e} at step {k}")));
-            }
-        }
-        Ok(())
-    })
+    check_finite(&Wall(law), spec)
 }
 
 /// Exactly zero output beyond `cutoff()`, fresh and after a history sequence.
 pub fn check_wall_cutoff<W: WallForce>(law: &W, spec: &LawSpec) -> CheckResult {
-    validate(spec)?;
-    let cut = law.cutoff();
-    let r_max = spec.sample.radius.1;
-    let strat = (wall_sequence(&spec.sample, wall_width(spec), spec.dt, spec.sequence_len), 0.0..=1.0f64);
-    run_check(Check::Cutoff, spec, spec.cases, 0.0, strat, |(seq, t), _| {
-        let mut h = W::History::default();
-        for (g, dt) in &seq {
-            law.eval(g, &mut h, *dt);
-        }
-        let (last, dt) = seq[seq.len() - 1];
-        let base = if cut.is_finite() { cut } else { spec.sample.gap.0 };
-        let gap = base + (1e-9 + t) * 2.0 * r_max;
-        let g = WallGeom::new(Vec3::new(last.pos.x, last.pos.y, (last.body.radius + gap).max(0.0)), last.body);
-        if !(g.gap > cut) {
-            return Err(TestCaseError::reject("rounding put the gap at the cutoff"));
-        }
-        for (name, hist) in [("after history", &mut h), ("fresh history", &mut W::History::default())] {
-            let o = law.eval(&g, hist, dt);
-            if o != BodyOut::ZERO {
-                return Err(TestCaseError::fail(format!(
-                    "non-zero output {o:?} at gap {:e} m beyond cutoff {cut:e} m ({name})",
-                    g.gap
-                )));
-            }
-        }
-        Ok(())
-    })
-}
-
-/// As [`compare_pair_sequences`], for a sphere on the substrate; `noise(g)`
-/// is the rounding length of the position \[m\].
-#[allow(clippy::too_many_arguments)]
-fn compare_wall_sequences<W: WallForce>(
-    law: &W,
-    seq: &[(WallGeom, f64)],
-    transform: impl Fn(&WallGeom) -> WallGeom,
-    expect: impl Fn(&BodyOut) -> BodyOut,
-    noise: impl Fn(&WallGeom) -> f64,
-    what: &str,
-    tol: f64,
-    tally: &Tally,
-) -> TestCaseResult {
-    let mut h1 = W::History::default();
-    let mut h2 = W::History::default();
-    let e = 4.0 * f64::EPSILON;
-    for (k, (g, dt)) in seq.iter().enumerate() {
-        let b = &g.body;
-        let jb = with_kinematics(b, jiggle(b.vel, e * b.vel.length()), jiggle(b.omega, e * b.omega.length()));
-        let mut hp = h1;
-        let p = law.eval(&WallGeom::new(jiggle(g.pos, noise(g)), jb), &mut hp, *dt);
-        let o = law.eval(g, &mut h1, *dt);
-        let t = law.eval(&transform(g), &mut h2, *dt);
-        let want = expect(&o);
-        let fs = o.force.length().max(t.force.length());
-        let ts = (o.force.length() * g.body.radius + o.torque.length())
-            .max(t.force.length() * g.body.radius + t.torque.length());
-        let nf = NOISE_FACTOR * (p.force - o.force).length();
-        let nt = NOISE_FACTOR * (p.torque - o.torque).length();
-        close(&format!("{what}: force"), k, t.force, want.force, fs, tol, nf, tally)?;
-        close(&format!("{what}: torque"), k, t.torque, want.torque, ts, tol, nt, tally)?;
-    }
-    Ok(())
+    check_cutoff(&Wall(law), spec)
 }
 
 /// Invariance under rotation about the z axis (through the origin) of the
@@ -1518,8 +1730,8 @@ pub fn check_wall_rotation<W: WallForce>(law: &W, spec: &LawSpec) -> CheckResult
     let strat = (wall_sequence(&spec.sample, wall_width(spec), spec.dt, spec.sequence_len), 0.0..(2.0 * PI));
     run_check(Check::Rotation, spec, spec.cases, spec.rel_tol, strat, |(seq, angle), tally| {
         let q = glam::DQuat::from_rotation_z(angle);
-        compare_wall_sequences(
-            law,
+        compare_sequences(
+            &Wall(law),
             &seq,
             |g| WallGeom::new(q * g.pos, with_kinematics(&g.body, q * g.body.vel, q * g.body.omega)),
             |o| BodyOut { force: q * o.force, torque: q * o.torque },
@@ -1538,8 +1750,8 @@ pub fn check_wall_translation<W: WallForce>(law: &W, spec: &LawSpec) -> CheckRes
     let l = wall_width(spec);
     let strat = (wall_sequence(&spec.sample, l, spec.dt, spec.sequence_len), vector(l));
     run_check(Check::Translation, spec, spec.cases, spec.rel_tol, strat, |(seq, shift), tally| {
-        compare_wall_sequences(
-            law,
+        compare_sequences(
+            &Wall(law),
             &seq,
             |g| WallGeom::new(g.pos + Vec3::new(shift.x, shift.y, 0.0), g.body),
             |o| *o,
@@ -1561,8 +1773,8 @@ pub fn check_wall_periodic<W: WallForce>(law: &W, spec: &LawSpec) -> CheckResult
     let strat = (wall_sequence(&spec.sample, l, spec.dt, spec.sequence_len), (-3i32..=3, -3i32..=3));
     run_check(Check::PeriodicImage, spec, spec.cases, spec.rel_tol, strat, |(seq, (kx, ky)), tally| {
         let shift = Vec3::new(kx as f64 * dom.lx(), ky as f64 * dom.ly(), 0.0);
-        compare_wall_sequences(
-            law,
+        compare_sequences(
+            &Wall(law),
             &seq,
             |g| WallGeom::new(g.pos + shift, g.body),
             |o| *o,
@@ -1571,8 +1783,8 @@ pub fn check_wall_periodic<W: WallForce>(law: &W, spec: &LawSpec) -> CheckResult
             spec.rel_tol,
             tally,
         )?;
-        compare_wall_sequences(
-            law,
+        compare_sequences(
+            &Wall(law),
             &seq,
             |g| {
                 let mut p = dom.wrap(g.pos + shift);
@@ -1591,129 +1803,25 @@ pub fn check_wall_periodic<W: WallForce>(law: &W, spec: &LawSpec) -> CheckResult
 /// F = −∇U by central differences in each component of the position, for
 /// a sphere at rest with fresh history (see [`check_pair_energy`]).
 pub fn check_wall_energy<W: WallForce>(law: &W, spec: &LawSpec) -> CheckResult {
-    validate(spec)?;
-    let cut = law.cutoff();
-    let r_min = spec.sample.radius.0;
-    let evaluated = Cell::new(0u32);
-    let strat = wall_geom(&spec.sample, wall_width(spec));
-    let out = run_check(Check::Energy, spec, spec.cases, spec.fd_rel_tol, strat, |g, tally| {
-        let b = with_kinematics(&g.body, Vec3::ZERO, Vec3::ZERO);
-        let g = WallGeom::new(g.pos, b);
-        if law.energy(&g).is_none() {
-            return Ok(());
-        }
-        let l = fd_scale(g.gap, cut, r_min);
-        if !(l > 0.0) || g.pos.z <= 2.0 * spec.fd_step * l {
-            return Ok(());
-        }
-        let h = spec.fd_step * l;
-        let mut fd = Vec3::ZERO;
-        let mut floor = 0.0;
-        for k in 0..3 {
-            let mut e = Vec3::ZERO;
-            e[k] = h;
-            let (Some(up), Some(dn)) =
-                (law.energy(&WallGeom::new(g.pos + e, b)), law.energy(&WallGeom::new(g.pos - e, b)))
-            else {
-                return Err(TestCaseError::fail("energy() is Some at pos but None next to it"));
-            };
-            fd[k] = -(up - dn) / (2.0 * h);
-            floor += 8.0 * f64::EPSILON * (up.abs() + dn.abs()) / (2.0 * h);
-        }
-        let f = law.eval(&g, &mut W::History::default(), 0.0).force;
-        let diff = (fd - f).length();
-        let allowed = spec.fd_rel_tol * f.length() + floor;
-        evaluated.set(evaluated.get() + 1);
-        tally.record(rel(diff, f.length().max(floor / spec.fd_rel_tol.max(f64::MIN_POSITIVE))));
-        if diff <= allowed {
-            Ok(())
-        } else {
-            Err(TestCaseError::fail(format!(
-                "force {f} but -dU/dx by central differences (h = {h:e} m) = {fd}; |difference| = {diff:e} > \
-                 allowed {allowed:e} (rel {} + rounding floor {floor:e})",
-                spec.fd_rel_tol
-            )))
-        }
-    })?;
-    Ok(CheckOutcome { cases: evaluated.get(), ..out })
+    check_energy(&Wall(law), spec)
 }
 
 /// Coulomb bound against the substrate (n = −z) along history sequences.
 pub fn check_wall_friction<W: WallForce>(law: &W, spec: &LawSpec) -> CheckResult {
-    validate(spec)?;
-    let Some(mu) = spec.friction else {
-        return Ok(CheckOutcome { check: Check::Friction, cases: 0, worst: 0.0, tolerance: 1.0 });
-    };
-    let strat = wall_sequence(&spec.sample, wall_width(spec), spec.dt, spec.sequence_len);
-    run_check(Check::Friction, spec, spec.cases, 1.0 + spec.friction_tol, strat, |seq, tally| {
-        let mut h = W::History::default();
-        for (k, (g, dt)) in seq.iter().enumerate() {
-            let o = law.eval(g, &mut h, *dt);
-            friction_case(mu, spec.friction_tol, o.force, Vec3::NEG_Z, k, tally)?;
-        }
-        Ok(())
-    })
+    check_friction(&Wall(law), spec)
 }
 
 /// `dt = 0` leaves the history unchanged and the output finite and
 /// repeatable, before every step of history sequences.
 pub fn check_wall_zero_dt<W: WallForce>(law: &W, spec: &LawSpec) -> CheckResult {
-    validate(spec)?;
-    let strat = wall_sequence(&spec.sample, wall_width(spec), spec.dt, spec.sequence_len);
-    run_check(Check::ZeroDt, spec, spec.cases, 0.0, strat, |seq, _| {
-        let mut h = W::History::default();
-        for (k, (g, dt)) in seq.iter().enumerate() {
-            let before = h;
-            let o1 = law.eval(g, &mut h, 0.0);
-            if h != before {
-                return Err(TestCaseError::fail(format!(
-                    "dt = 0 changed the history at step {k}: {before:?} -> {h:?}"
-                )));
-            }
-            let o2 = law.eval(g, &mut h, 0.0);
-            if !body_out_finite(&o1) || o1 != o2 {
-                return Err(TestCaseError::fail(format!(
-                    "dt = 0 output not finite/repeatable at step {k}: {o1:?} vs {o2:?}"
-                )));
-            }
-            law.eval(g, &mut h, *dt);
-        }
-        Ok(())
-    })
+    check_zero_dt(&Wall(law), spec)
 }
 
 /// No energy gain in an oblique sphere–substrate collision with spin (needs
 /// `spec.collision`): the sphere approaches the plane with the sampled speed
 /// and angle to the normal; see [`check_pair_collision`].
 pub fn check_wall_collision<W: WallForce>(law: &W, spec: &LawSpec) -> CheckResult {
-    validate(spec)?;
-    let Some(c) = spec.collision else {
-        return Ok(CheckOutcome { check: Check::Collision, cases: 0, worst: 0.0, tolerance: 0.0 });
-    };
-    let cut = law.cutoff();
-    let r_min = spec.sample.radius.0;
-    run_check(
-        Check::Collision,
-        spec,
-        c.cases,
-        c.energy_tol,
-        collision_strategy(spec),
-        |(bi, _, v, angle, phi), tally| {
-            let g0 = cut.max(0.0) + 1e-6 * r_min;
-            let dir = Vec3::new(angle.sin() * phi.cos(), angle.sin() * phi.sin(), -angle.cos());
-            let a = Sphere {
-                x: Vec3::new(0.0, 0.0, bi.radius + g0),
-                v: dir * v,
-                w: bi.omega,
-                r: bi.radius,
-                m: bi.mass,
-                inertia: c.inertia_factor * bi.mass * bi.radius * bi.radius,
-            };
-            let make = |dt, budget| collide(WallBody(law, W::History::default()), a, a, true, cut, dt, budget);
-            let r = collision_energy_change(make, spec.dt, c.steps_per_contact).map_err(TestCaseError::fail)?;
-            judge_collision(&r, tally, c.energy_tol, "wall collision")
-        },
-    )
+    check_collision(&Wall(law), spec)
 }
 
 #[cfg(test)]

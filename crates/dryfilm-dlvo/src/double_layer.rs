@@ -57,6 +57,15 @@ impl Screening {
         Self { electrolyte, kappa, prefactor, tolerance, cutoff, tail: (-kappa * cutoff).exp() }
     }
 
+    /// H_c \[m\] for a law that acts, −∞ for one that does not.
+    fn cutoff_if(&self, active: bool) -> f64 {
+        if active {
+            self.cutoff
+        } else {
+            f64::NEG_INFINITY
+        }
+    }
+
     /// Signed force along the line of centres \[N\], positive = repulsive.
     #[inline(always)]
     fn force(&self, r_eff: f64, theta2: f64, gap: f64) -> f64 {
@@ -103,6 +112,57 @@ fn lookup(table: &[f64], s: u16) -> f64 {
     }
 }
 
+/// The methods that [`DoubleLayer`] and [`DoubleLayerWall`] share (both hold
+/// `screening` and the particles' per-species `zeta` and `theta` tables), and
+/// their `Default`, the paper's law.
+macro_rules! double_layer_api {
+    ($law:ident) => {
+        impl $law {
+            /// The same law with the cutoff tolerance `tolerance` in (0, 1): the
+            /// force is cut where it has fallen to `tolerance` × its contact
+            /// value, H_c = ln(1/tolerance)/κ.
+            pub fn with_tolerance(self, tolerance: f64) -> Result<Self> {
+                check_tolerance(tolerance)?;
+                Ok(Self { screening: Screening::build(self.screening.electrolyte, tolerance), ..self })
+            }
+            /// The electrolyte.
+            pub fn electrolyte(&self) -> &Electrolyte {
+                &self.screening.electrolyte
+            }
+            /// Inverse Debye length κ \[1/m\].
+            pub fn kappa(&self) -> f64 {
+                self.screening.kappa
+            }
+            /// Debye length 1/κ \[m\].
+            pub fn debye_length(&self) -> f64 {
+                1.0 / self.screening.kappa
+            }
+            /// Cutoff tolerance relative to the contact force \[-\].
+            pub fn tolerance(&self) -> f64 {
+                self.screening.tolerance
+            }
+            /// Number of entries of the per-species zeta table.
+            pub fn species_count(&self) -> usize {
+                self.zeta.len()
+            }
+            /// Zeta potential of particle species `s` \[V\].
+            pub fn zeta(&self, s: u16) -> f64 {
+                lookup(&self.zeta, s)
+            }
+            /// Reduced surface potential Θ of particle species `s` \[-\].
+            pub fn theta(&self, s: u16) -> f64 {
+                lookup(&self.theta, s)
+            }
+        }
+
+        impl Default for $law {
+            fn default() -> Self {
+                Self::paper()
+            }
+        }
+    };
+}
+
 /// Sphere–sphere electrostatic double-layer force (the paper's Eq. 9a,
 /// generalised): F = 128 π R* n k_B T Θ_i Θ_j e^{−κH}/κ \[N\] along the line of
 /// centres, repulsive for like charges; energy F/κ \[J\]. See the
@@ -136,14 +196,6 @@ impl DoubleLayer {
         Ok(Self { screening, zeta, theta, active })
     }
 
-    /// The same law with the cutoff tolerance `tolerance` in (0, 1): the force
-    /// is cut where it has fallen to `tolerance` × its contact value,
-    /// H_c = ln(1/tolerance)/κ.
-    pub fn with_tolerance(self, tolerance: f64) -> Result<Self> {
-        check_tolerance(tolerance)?;
-        Ok(Self { screening: Screening::build(self.screening.electrolyte, tolerance), ..self })
-    }
-
     /// The paper's double layer: ζ = −50 mV, with the assumed 1 mM 1:1
     /// electrolyte in water at 20 °C (ε_r = 80.2), tolerance 1e-3.
     pub fn paper() -> Self {
@@ -155,35 +207,6 @@ impl DoubleLayer {
             theta,
             active: true,
         }
-    }
-
-    /// The electrolyte.
-    pub fn electrolyte(&self) -> &Electrolyte {
-        &self.screening.electrolyte
-    }
-    /// Inverse Debye length κ \[1/m\].
-    pub fn kappa(&self) -> f64 {
-        self.screening.kappa
-    }
-    /// Debye length 1/κ \[m\].
-    pub fn debye_length(&self) -> f64 {
-        1.0 / self.screening.kappa
-    }
-    /// Cutoff tolerance relative to the contact force \[-\].
-    pub fn tolerance(&self) -> f64 {
-        self.screening.tolerance
-    }
-    /// Number of entries of the per-species zeta table.
-    pub fn species_count(&self) -> usize {
-        self.zeta.len()
-    }
-    /// Zeta potential of species `s` \[V\].
-    pub fn zeta(&self, s: u16) -> f64 {
-        lookup(&self.zeta, s)
-    }
-    /// Reduced surface potential Θ of species `s` \[-\].
-    pub fn theta(&self, s: u16) -> f64 {
-        lookup(&self.theta, s)
     }
 
     /// Signed force \[N\] between spheres of radii `r_i`, `r_j` \[m\] and species
@@ -198,22 +221,14 @@ impl DoubleLayer {
     }
 }
 
-impl Default for DoubleLayer {
-    fn default() -> Self {
-        Self::paper()
-    }
-}
+double_layer_api!(DoubleLayer);
 
 impl PairForce for DoubleLayer {
     type History = ();
     /// H_c = ln(1/tol)/κ \[m\] (66.6 nm for the paper's defaults); −∞ when every
     /// ζ is zero.
     fn cutoff(&self) -> f64 {
-        if self.active {
-            self.screening.cutoff
-        } else {
-            f64::NEG_INFINITY
-        }
+        self.screening.cutoff_if(self.active)
     }
     #[inline]
     fn eval(&self, g: &PairGeom, _: &mut (), _: f64) -> PairOut {
@@ -266,13 +281,6 @@ impl DoubleLayerWall {
         Ok(Self { screening, zeta, theta, substrate_zeta, substrate_theta, active })
     }
 
-    /// The same law with cutoff tolerance `tolerance` in (0, 1) (see
-    /// [`DoubleLayer::with_tolerance`]).
-    pub fn with_tolerance(self, tolerance: f64) -> Result<Self> {
-        check_tolerance(tolerance)?;
-        Ok(Self { screening: Screening::build(self.screening.electrolyte, tolerance), ..self })
-    }
-
     /// The paper's particles (ζ = −50 mV) over a glass substrate with the
     /// assumed ζ_s = −50 mV, 1 mM 1:1 electrolyte, 20 °C, ε_r = 80.2.
     pub fn paper() -> Self {
@@ -286,35 +294,6 @@ impl DoubleLayerWall {
             substrate_theta: t,
             active: true,
         }
-    }
-
-    /// The electrolyte.
-    pub fn electrolyte(&self) -> &Electrolyte {
-        &self.screening.electrolyte
-    }
-    /// Inverse Debye length κ \[1/m\].
-    pub fn kappa(&self) -> f64 {
-        self.screening.kappa
-    }
-    /// Debye length 1/κ \[m\].
-    pub fn debye_length(&self) -> f64 {
-        1.0 / self.screening.kappa
-    }
-    /// Cutoff tolerance relative to the contact force \[-\].
-    pub fn tolerance(&self) -> f64 {
-        self.screening.tolerance
-    }
-    /// Number of entries of the per-species zeta table.
-    pub fn species_count(&self) -> usize {
-        self.zeta.len()
-    }
-    /// Zeta potential of particle species `s` \[V\].
-    pub fn zeta(&self, s: u16) -> f64 {
-        lookup(&self.zeta, s)
-    }
-    /// Reduced surface potential Θ of particle species `s` \[-\].
-    pub fn theta(&self, s: u16) -> f64 {
-        lookup(&self.theta, s)
     }
     /// Zeta potential of the substrate \[V\].
     pub fn substrate_zeta(&self) -> f64 {
@@ -337,21 +316,13 @@ impl DoubleLayerWall {
     }
 }
 
-impl Default for DoubleLayerWall {
-    fn default() -> Self {
-        Self::paper()
-    }
-}
+double_layer_api!(DoubleLayerWall);
 
 impl WallForce for DoubleLayerWall {
     type History = ();
     /// H_c = ln(1/tol)/κ \[m\]; −∞ when the substrate or every particle is uncharged.
     fn cutoff(&self) -> f64 {
-        if self.active {
-            self.screening.cutoff
-        } else {
-            f64::NEG_INFINITY
-        }
+        self.screening.cutoff_if(self.active)
     }
     #[inline]
     fn eval(&self, g: &WallGeom, _: &mut (), _: f64) -> BodyOut {

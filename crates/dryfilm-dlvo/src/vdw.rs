@@ -156,32 +156,51 @@ fn wall_energy(form: VdwForm, a: f64, r: f64, h: f64) -> f64 {
     }
 }
 
-macro_rules! common_accessors {
-    () => {
-        /// Hamaker constant A \[J\] (positive = attraction).
-        pub fn hamaker(&self) -> f64 {
-            self.p.hamaker
+/// The constructors and methods that [`VanDerWaals`] and [`VanDerWaalsWall`]
+/// share (both hold their `VdwParams` as `p`), with the docs of `new` and
+/// `paper` given per law, and their `Default`, the paper's law.
+macro_rules! vdw_api {
+    ($law:ident, $(#[$new_doc:meta])* new, $(#[$paper_doc:meta])* paper $(,)?) => {
+        impl $law {
+            $(#[$new_doc])*
+            pub fn new(hamaker: f64, h_min: f64, form: VdwForm) -> Result<Self> {
+                Ok(Self { p: VdwParams::new(hamaker, h_min, form, DEFAULT_TOLERANCE)? })
+            }
+            $(#[$paper_doc])*
+            pub fn paper() -> Self {
+                Self { p: VdwParams::build(DEFAULT_HAMAKER, DEFAULT_H_MIN, VdwForm::SmallGap, DEFAULT_TOLERANCE) }
+            }
+            /// Hamaker constant A \[J\] (positive = attraction).
+            pub fn hamaker(&self) -> f64 {
+                self.p.hamaker
+            }
+            /// Gap clamp H_min \[m\].
+            pub fn h_min(&self) -> f64 {
+                self.p.h_min
+            }
+            /// The expression in use.
+            pub fn form(&self) -> VdwForm {
+                self.p.form
+            }
+            /// Cutoff tolerance relative to the force at H_min \[-\].
+            pub fn tolerance(&self) -> f64 {
+                self.p.tolerance
+            }
+            /// The same law with cutoff tolerance `tolerance` in (0, 1):
+            /// H_c = H_min/√tolerance.
+            pub fn with_tolerance(self, tolerance: f64) -> Result<Self> {
+                Ok(Self { p: VdwParams::new(self.p.hamaker, self.p.h_min, self.p.form, tolerance)? })
+            }
+            /// The same law with the expression `form`.
+            pub fn with_form(self, form: VdwForm) -> Self {
+                Self { p: VdwParams { form, ..self.p } }
+            }
         }
-        /// Gap clamp H_min \[m\].
-        pub fn h_min(&self) -> f64 {
-            self.p.h_min
-        }
-        /// The expression in use.
-        pub fn form(&self) -> VdwForm {
-            self.p.form
-        }
-        /// Cutoff tolerance relative to the force at H_min \[-\].
-        pub fn tolerance(&self) -> f64 {
-            self.p.tolerance
-        }
-        /// The same law with cutoff tolerance `tolerance` in (0, 1):
-        /// H_c = H_min/√tolerance.
-        pub fn with_tolerance(self, tolerance: f64) -> Result<Self> {
-            Ok(Self { p: VdwParams::new(self.p.hamaker, self.p.h_min, self.p.form, tolerance)? })
-        }
-        /// The same law with the expression `form`.
-        pub fn with_form(self, form: VdwForm) -> Self {
-            Self { p: VdwParams { form, ..self.p } }
+
+        impl Default for $law {
+            fn default() -> Self {
+                Self::paper()
+            }
         }
     };
 }
@@ -194,22 +213,18 @@ pub struct VanDerWaals {
     p: VdwParams,
 }
 
-impl VanDerWaals {
+vdw_api! {
+    VanDerWaals,
     /// Hamaker constant `hamaker` \[J\] (|A| ≤ 1e-16 J; A < 0 is repulsive,
     /// A = 0 switches the law off), gap clamp `h_min` \[m\] > 0, expression
     /// `form`, cutoff tolerance [`DEFAULT_TOLERANCE`].
-    pub fn new(hamaker: f64, h_min: f64, form: VdwForm) -> Result<Self> {
-        Ok(Self { p: VdwParams::new(hamaker, h_min, form, DEFAULT_TOLERANCE)? })
-    }
-
+    new,
     /// The paper's small-gap form with the assumed A = 0.8e-20 J
     /// (silica–water–silica), H_min = 0.4 nm, tolerance 1e-3 (cutoff 12.6 nm).
-    pub fn paper() -> Self {
-        Self { p: VdwParams::build(DEFAULT_HAMAKER, DEFAULT_H_MIN, VdwForm::SmallGap, DEFAULT_TOLERANCE) }
-    }
+    paper,
+}
 
-    common_accessors!();
-
+impl VanDerWaals {
     /// Signed force \[N\] between spheres of radii `r_i`, `r_j` \[m\] at gap
     /// `gap` \[m\], positive = repulsive; exactly what [`PairForce::eval`]
     /// applies (clamped at H_min, zero beyond the cutoff).
@@ -225,12 +240,6 @@ impl VanDerWaals {
     pub fn energy_at_gap(&self, r_i: f64, r_j: f64, gap: f64) -> f64 {
         let (form, a) = (self.p.form, self.p.hamaker);
         self.p.energy(gap, |h| pair_energy(form, a, r_i, r_j, h), |h| pair_force(form, a, r_i, r_j, h))
-    }
-}
-
-impl Default for VanDerWaals {
-    fn default() -> Self {
-        Self::paper()
     }
 }
 
@@ -264,21 +273,17 @@ pub struct VanDerWaalsWall {
     p: VdwParams,
 }
 
-impl VanDerWaalsWall {
+vdw_api! {
+    VanDerWaalsWall,
     /// Hamaker constant `hamaker` \[J\] (particle–solvent–substrate), gap clamp
     /// `h_min` \[m\] > 0, expression `form` (see [`VanDerWaals::new`]).
-    pub fn new(hamaker: f64, h_min: f64, form: VdwForm) -> Result<Self> {
-        Ok(Self { p: VdwParams::new(hamaker, h_min, form, DEFAULT_TOLERANCE)? })
-    }
-
+    new,
     /// Small-gap sphere–plate form with the assumed A = 0.8e-20 J
     /// (silica–water–glass), H_min = 0.4 nm, tolerance 1e-3.
-    pub fn paper() -> Self {
-        Self { p: VdwParams::build(DEFAULT_HAMAKER, DEFAULT_H_MIN, VdwForm::SmallGap, DEFAULT_TOLERANCE) }
-    }
+    paper,
+}
 
-    common_accessors!();
-
+impl VanDerWaalsWall {
     /// Signed force \[N\] on a sphere of radius `r` \[m\] at gap `gap` \[m\] above
     /// the substrate, positive = repulsive (+z); exactly what
     /// [`WallForce::eval`] applies.
@@ -294,12 +299,6 @@ impl VanDerWaalsWall {
     pub fn energy_at_gap(&self, r: f64, gap: f64) -> f64 {
         let (form, a) = (self.p.form, self.p.hamaker);
         self.p.energy(gap, |h| wall_energy(form, a, r, h), |h| wall_force(form, a, r, h))
-    }
-}
-
-impl Default for VanDerWaalsWall {
-    fn default() -> Self {
-        Self::paper()
     }
 }
 

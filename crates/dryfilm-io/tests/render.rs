@@ -6,6 +6,7 @@ mod common;
 use common::{random_film, temp_dir, triangular_monolayer};
 use dryfilm_core::{Domain, Material, Particles, Vec3};
 use dryfilm_io::render::{
+    MIN_LAYER_FOR_ORDER,
     has_glyph, layer_counts, order_vs_thickness, plot_panels, rdf_plot, render_side_view, render_snapshot,
     render_snapshot_grid, render_top_view, viridis, ColorBy, Figure, LinePlot, Raster, Rgba, Series, SnapshotRecorder,
     SnapshotStyle, PALETTE,
@@ -337,4 +338,35 @@ fn recorder_takes_snapshots_at_the_requested_thickness() {
     let grid = tiny_skia::Pixmap::load_png(dir.join("grid.png")).unwrap();
     assert_eq!(grid.width(), 3 * 480);
     assert!(SnapshotRecorder::new(&dir, &[-1.0], SnapshotStyle::default()).is_err());
+}
+
+#[test]
+fn order_plot_leaves_out_layers_too_small_for_order_metrics() {
+    // a triangular monolayer with `k` spheres resting in hollow sites on top
+    // (touching three below, bonds 54.7° above horizontal: layer 2)
+    let with_top = |k: usize| {
+        let (mut p, d) = triangular_monolayer(10, 10, R);
+        let (a, h) = (2.0 * R, 2.0 * R * 0.75f64.sqrt());
+        for m in 0..k {
+            let (i, j) = (2 * (m % 5), 2 * (m / 5));
+            let x = Vec3::new((i as f64 + 0.5) * a, (j as f64 + 1.0 / 3.0) * h, R + 2.0 * R * (2.0f64 / 3.0).sqrt());
+            p.push_sphere(x, R, &Material::silica(), 0).unwrap();
+        }
+        (p, d)
+    };
+    let layer2_pixels = |k: usize| {
+        let (p, d) = with_top(k);
+        let dir = temp_dir(&format!("render-small-layer-{k}"));
+        let mut csv = DryingCsv::create(dir.join("d.csv"), 2).unwrap();
+        for s in 0..5 {
+            csv.write(&Snapshot::new(s, s as f64 * 1e-6, (150.0 - 20.0 * s as f64) * 1e-9, &p, &d)).unwrap();
+        }
+        let n2 = csv.series().column("n_layer2").unwrap();
+        assert!(n2.iter().all(|&n| n == k as f64), "layer 2 holds the {k} spheres on top: {n2:?}");
+        count_color(&order_vs_thickness(csv.series()).unwrap().render().unwrap(), PALETTE[1], 10)
+    };
+    let small = MIN_LAYER_FOR_ORDER - 1;
+    let big = MIN_LAYER_FOR_ORDER + 2;
+    assert_eq!(layer2_pixels(small), 0, "a layer of {small} spheres is not drawn (not even in the legend)");
+    assert!(layer2_pixels(big) > 200, "a layer of {big} spheres is drawn");
 }

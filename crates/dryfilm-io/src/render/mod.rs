@@ -23,7 +23,7 @@ pub use film::{
     render_side_view, render_snapshot, render_snapshot_grid, render_top_view, CapturedSnapshot, ColorBy,
     SnapshotRecorder, SnapshotStyle, ViewGeometry,
 };
-pub use plot::{layer_counts, order_vs_thickness, plot_panels, rdf_plot, LinePlot, Series};
+pub use plot::{layer_counts, order_vs_thickness, plot_panels, rdf_plot, LinePlot, Series, MIN_LAYER_FOR_ORDER};
 pub use text::{has_glyph, text_width};
 
 /// Ten distinguishable colours (matplotlib's "tab10").

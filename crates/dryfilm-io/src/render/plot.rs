@@ -395,19 +395,42 @@ fn layers_with(ts: &TimeSeries, prefix: &str) -> Vec<(usize, Vec<f64>)> {
 
 const HD_LABEL: &str = "film thickness h/d [-]  (drying →)";
 
+/// Fewest spheres a layer must hold for its order metrics to be drawn: the
+/// IOF and ψ6 of a handful of Voronoi cells jump between 0 and 1 and say
+/// nothing about order (the values stay in the CSV).
+pub const MIN_LAYER_FOR_ORDER: usize = 10;
+
+/// The per-layer `prefix` columns with the samples of layers smaller than
+/// [`MIN_LAYER_FOR_ORDER`] set to NaN (a gap in the line).
+fn order_layers(ts: &TimeSeries, prefix: &str) -> Vec<(usize, Vec<f64>)> {
+    let mut out = layers_with(ts, prefix);
+    for (k, v) in &mut out {
+        if let Some(n) = ts.column(&format!("n_layer{k}")) {
+            for (x, &c) in v.iter_mut().zip(&n) {
+                if !(c >= MIN_LAYER_FOR_ORDER as f64) {
+                    *x = f64::NAN;
+                }
+            }
+        }
+    }
+    out.retain(|(_, v)| v.iter().any(|x| x.is_finite()));
+    out
+}
+
 /// The paper's Fig. 6 and its ψ6 companion from a drying time series
 /// (columns of [`crate::csv::drying_columns`]): per-layer IOF (left) and
 /// ⟨|ψ6|⟩ (right) against h/d, h/d decreasing to the right. Layer colours
-/// match the snapshot pictures.
+/// match the snapshot pictures. Samples where a layer holds fewer than
+/// [`MIN_LAYER_FOR_ORDER`] spheres are left out (gaps in its line).
 pub fn order_vs_thickness(ts: &TimeSeries) -> Result<Figure> {
     let hd = column(ts, "h_over_d")?;
     // a little room beyond 0 and 1 so that lines at IOF = 0 or 1 are not hidden by the frame
     let mut iof = LinePlot::new("Isotropic ordering factor", HD_LABEL, "IOF [-]").y_range(-0.02, 1.04).reversed_x();
-    for (k, v) in layers_with(ts, "iof") {
+    for (k, v) in order_layers(ts, "iof") {
         iof = iof.with_series(Series::from_xy(format!("layer {k}"), &hd, &v).color(PALETTE[(k - 1) % 10]));
     }
     let mut psi = LinePlot::new("Hexatic order", HD_LABEL, "⟨|ψ₆|⟩ [-]").y_range(-0.02, 1.04).reversed_x();
-    for (k, v) in layers_with(ts, "psi6_mean") {
+    for (k, v) in order_layers(ts, "psi6_mean") {
         psi = psi.with_series(Series::from_xy(format!("layer {k}"), &hd, &v).color(PALETTE[(k - 1) % 10]));
     }
     Ok(plot_panels(&[iof, psi], 2))

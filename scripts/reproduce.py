@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""Summarise `dryfilm run` output folders of one preset over seeds.
+
+Usage: python3 scripts/reproduce.py RUN_DIR [RUN_DIR ...]
+
+Reads each folder's summary.json and timeseries.csv (standard library only)
+and prints a Markdown table: final per-layer counts, IOF and psi6, and the
+film thickness h/d at which each layer's IOF rises. Used for
+docs/validation.md ("The paper's scenes").
+
+Definitions (the paper gives none; these are ours):
+* the IOF curve of a layer is smoothed by a running median over 21 samples
+  (0.21 us at the presets' csv_every = 1000 steps) and only read where the
+  layer holds at least half of its final sphere count (a layer of a few
+  spheres has an IOF that flips between 0 and 1);
+* h50 / h90: the largest h/d (earliest time) at which the smoothed IOF
+  reaches 50 % / 90 % of its final value;
+* late rise: the largest increase of the smoothed IOF over any h/d window
+  of 0.1 inside h/d < 0.5 (the paper's second rise at h/d = 0.3), and the
+  h/d at the middle of that window.
+"""
+import csv
+import json
+import statistics
+import sys
+
+
+def median_smooth(xs, half=10):
+    out = []
+    for k in range(len(xs)):
+        w = sorted(xs[max(0, k - half):k + half + 1])
+        out.append(w[len(w) // 2])
+    return out
+
+
+def load(run_dir):
+    with open(f"{run_dir}/summary.json") as f:
+        summary = json.load(f)
+    with open(f"{run_dir}/timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    return summary, rows
+
+
+def layer_curve(rows, layer, final_count):
+    hd, iof = [], []
+    for r in rows:
+        n = r.get(f"n_layer{layer}")
+        if n in (None, "") or float(n) < 0.5 * final_count:
+            continue
+        v = r.get(f"iof_layer{layer}")
+        if v in (None, "", "nan"):
+            continue
+        hd.append(float(r["h_over_d"]))
+        iof.append(float(v))
+    return hd, median_smooth(iof)
+
+
+def rise(hd, iof, fraction):
+    if not iof or iof[-1] <= 0:
+        return float("nan")
+    target = fraction * iof[-1]
+    for h, v in zip(hd, iof):
+        if v >= target:
+            return h
+    return float("nan")
+
+
+def late_rise(hd, iof, window=0.1, below=0.5):
+    best = (0.0, float("nan"))
+    pts = [(h, v) for h, v in zip(hd, iof) if h < below]
+    j = 0
+    for i, (h0, v0) in enumerate(pts):
+        while j < len(pts) and pts[j][0] > h0 - window:
+            j += 1
+        if j - 1 > i:
+            dv = pts[j - 1][1] - v0
+            if dv > best[0]:
+                best = (dv, h0 - 0.5 * window)
+    return best
+
+
+def fmt(xs, digits=3):
+    xs = [x for x in xs if x == x]
+    if not xs:
+        return "–"
+    m = statistics.mean(xs)
+    s = statistics.stdev(xs) if len(xs) > 1 else 0.0
+    return f"{m:.{digits}f} ± {s:.{digits}f}"
+
+
+def main(dirs):
+    per_seed = []
+    for d in dirs:
+        summary, rows = load(d)
+        seed_info = {"dir": d, "on_substrate": summary["fraction_on_substrate"],
+                     "suspended": summary["suspended"], "wall": summary["wall_time_s"],
+                     "threads": summary["threads"], "layers": {}}
+        for lay in summary["layers"]:
+            k = lay["layer"]
+            hd, iof = layer_curve(rows, k, lay["count"])
+            dv, hmid = late_rise(hd, iof)
+            seed_info["layers"][k] = {
+                "count": lay["count"], "iof": lay["iof"], "psi6": lay["psi6"],
+                "psi6_mean": lay["psi6_mean"], "h50": rise(hd, iof, 0.5),
+                "h90": rise(hd, iof, 0.9), "late_dv": dv, "late_h": hmid,
+            }
+        per_seed.append(seed_info)
+    print(f"runs: {len(per_seed)}")
+    for s in per_seed:
+        print(f"- {s['dir']}: on substrate {100 * s['on_substrate']:.1f} %, suspended {s['suspended']}, "
+              f"wall {s['wall']:.0f} s on {s['threads']} thread(s); "
+              + "; ".join(f"layer {k}: {v['count']} spheres, IOF {v['iof']:.3f}, psi6 {v['psi6']:.3f}, "
+                          f"h50 {v['h50']:.2f}, h90 {v['h90']:.2f}, late rise +{v['late_dv']:.3f} at {v['late_h']:.2f}"
+                          for k, v in s["layers"].items()))
+    print()
+    print(f"on the substrate: {fmt([100 * s['on_substrate'] for s in per_seed], 1)} %")
+    layers = sorted({k for s in per_seed for k in s["layers"]})
+    print()
+    print("| layer | count | IOF | ψ6 (global) | ⟨|ψ6|⟩ | h/d at 50 % of final IOF | h/d at 90 % | late rise ΔIOF (h/d < 0.5) | at h/d |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for k in layers:
+        vals = [s["layers"][k] for s in per_seed if k in s["layers"]]
+        col = lambda key, dg=3: fmt([v[key] for v in vals], dg)
+        print(f"| {k} ({len(vals)} runs) | {col('count', 1)} | {col('iof')} | {col('psi6')} | {col('psi6_mean')} | "
+              f"{col('h50', 2)} | {col('h90', 2)} | {col('late_dv')} | {col('late_h', 2)} |")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    main(sys.argv[1:])

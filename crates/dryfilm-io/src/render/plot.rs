@@ -406,8 +406,9 @@ fn order_layers(ts: &TimeSeries, prefix: &str) -> Vec<(usize, Vec<f64>)> {
     let mut out = layers_with(ts, prefix);
     for (k, v) in &mut out {
         if let Some(n) = ts.column(&format!("n_layer{k}")) {
+            // a NaN count (no sample) hides the point too
             for (x, &c) in v.iter_mut().zip(&n) {
-                if !(c >= MIN_LAYER_FOR_ORDER as f64) {
+                if c.is_nan() || c < MIN_LAYER_FOR_ORDER as f64 {
                     *x = f64::NAN;
                 }
             }

@@ -15,6 +15,13 @@ Definitions (the paper gives none; these are ours):
   spheres has an IOF that flips between 0 and 1);
 * h50 / h90: the largest h/d (earliest time) at which the smoothed IOF
   reaches 50 % / 90 % of its final value;
+* peak: the largest smoothed IOF of the layer during the run, the h/d where
+  it occurs, and the largest h/d at which the layer reaches half of it (the
+  onset of its ordering; for a layer that orders and is later disrupted,
+  as the bilayer's upper layer is, this is the rise the paper describes);
+* at h/d = 1: the layer's count and IOF at the sample nearest h/d = 1.0
+  (the two-layer state of the bilayer, before the upper layer leaves the
+  liquid at h/d ≈ 0.86);
 * late rise: the largest increase of the smoothed IOF over any h/d window
   of 0.1 inside h/d < 0.5 (the paper's second rise at h/d = 0.3), and the
   h/d at the middle of that window.
@@ -65,6 +72,22 @@ def rise(hd, iof, fraction):
     return float("nan")
 
 
+def peak(hd, iof):
+    if not iof:
+        return float("nan"), float("nan"), float("nan")
+    k = max(range(len(iof)), key=lambda i: iof[i])
+    half = next((h for h, v in zip(hd, iof) if v >= 0.5 * iof[k]), float("nan"))
+    return iof[k], hd[k], half
+
+
+def at_h_over_d(rows, layer, target=1.0):
+    r = min(rows, key=lambda r: abs(float(r["h_over_d"]) - target))
+    n = r.get(f"n_layer{layer}")
+    v = r.get(f"iof_layer{layer}")
+    f = lambda x: float(x) if x not in (None, "", "nan") else float("nan")
+    return f(n), f(v)
+
+
 def late_rise(hd, iof, window=0.1, below=0.5):
     best = (0.0, float("nan"))
     pts = [(h, v) for h, v in zip(hd, iof) if h < below]
@@ -99,10 +122,13 @@ def main(dirs):
             k = lay["layer"]
             hd, iof = layer_curve(rows, k, lay["count"])
             dv, hmid = late_rise(hd, iof)
+            pk, hpk, hhalf = peak(hd, iof)
+            n1, iof1 = at_h_over_d(rows, k)
             seed_info["layers"][k] = {
                 "count": lay["count"], "iof": lay["iof"], "psi6": lay["psi6"],
                 "psi6_mean": lay["psi6_mean"], "h50": rise(hd, iof, 0.5),
                 "h90": rise(hd, iof, 0.9), "late_dv": dv, "late_h": hmid,
+                "peak": pk, "h_peak": hpk, "h_half_peak": hhalf, "n_at1": n1, "iof_at1": iof1,
             }
         per_seed.append(seed_info)
     print(f"runs: {len(per_seed)}")
@@ -110,7 +136,9 @@ def main(dirs):
         print(f"- {s['dir']}: on substrate {100 * s['on_substrate']:.1f} %, suspended {s['suspended']}, "
               f"wall {s['wall']:.0f} s on {s['threads']} thread(s); "
               + "; ".join(f"layer {k}: {v['count']} spheres, IOF {v['iof']:.3f}, psi6 {v['psi6']:.3f}, "
-                          f"h50 {v['h50']:.2f}, h90 {v['h90']:.2f}, late rise +{v['late_dv']:.3f} at {v['late_h']:.2f}"
+                          f"h50 {v['h50']:.2f}, h90 {v['h90']:.2f}, late rise +{v['late_dv']:.3f} at {v['late_h']:.2f}, "
+                          f"peak IOF {v['peak']:.3f} at {v['h_peak']:.2f} (half from {v['h_half_peak']:.2f}), "
+                          f"at h/d 1: {v['n_at1']:.0f} spheres, IOF {v['iof_at1']:.3f}"
                           for k, v in s["layers"].items()))
     print()
     print(f"on the substrate: {fmt([100 * s['on_substrate'] for s in per_seed], 1)} %")
@@ -123,6 +151,13 @@ def main(dirs):
         col = lambda key, dg=3: fmt([v[key] for v in vals], dg)
         print(f"| {k} ({len(vals)} runs) | {col('count', 1)} | {col('iof')} | {col('psi6')} | {col('psi6_mean')} | "
               f"{col('h50', 2)} | {col('h90', 2)} | {col('late_dv')} | {col('late_h', 2)} |")
+    print()
+    print("| layer | peak IOF | at h/d | half of the peak from h/d | count at h/d = 1 | IOF at h/d = 1 |")
+    print("|---|---|---|---|---|---|")
+    for k in layers:
+        vals = [s["layers"][k] for s in per_seed if k in s["layers"]]
+        col = lambda key, dg=3: fmt([v[key] for v in vals], dg)
+        print(f"| {k} | {col('peak')} | {col('h_peak', 2)} | {col('h_half_peak', 2)} | {col('n_at1', 0)} | {col('iof_at1')} |")
 
 
 if __name__ == "__main__":

@@ -729,6 +729,18 @@ impl Force for LateralCapillary {
     fn invalidate(&mut self) {
         self.cache.clear();
     }
+    /// False when the next evaluation will not search: fewer than two
+    /// spheres protrude, or the visibility list will be reused (the same
+    /// checks as [`accumulate`](Force::accumulate), which repeats them).
+    fn needs_query(&mut self, sys: &SystemView<'_>) -> bool {
+        let Ok(protruding) = self.prepare(sys) else {
+            return true; // accumulate reports the error
+        };
+        if protruding < 2 {
+            return false;
+        }
+        !(self.rebuild_threshold > 0.0 && self.cache.would_reuse(sys, &self.scratch.protr, self.max_list_age))
+    }
     fn accumulate<Q: NeighbourQuery>(
         &mut self,
         sys: &SystemView<'_>,

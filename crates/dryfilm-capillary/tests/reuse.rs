@@ -332,3 +332,37 @@ fn builder_errors_are_typed() {
     assert_eq!((law.rebuild_threshold(), law.max_list_age()), (0.0, u64::MAX));
     assert_eq!(reusing().rebuild_threshold(), RECOMMENDED_REBUILD_THRESHOLD);
 }
+
+/// `needs_query` announces exactly the evaluations that search: its answer
+/// before each evaluation equals the `rebuilt` flag of that evaluation.
+#[test]
+fn needs_query_announces_the_searches() {
+    let (mut p, d) = random_layer(120, 30.0 * R, R, R, 0.8, 7);
+    let mut rng = Rng(3);
+    let ask = |law: &mut LateralCapillary, p: &Particles| {
+        let e = env(R);
+        law.needs_query(&SystemView { particles: p, domain: &d, env: &e })
+    };
+    let mut law = reusing();
+    let (mut searches, mut reuses) = (0, 0);
+    for step in 0..60 {
+        // small moves (most steps reuse), a large one now and then
+        let amp = if step % 20 == 19 { 0.1 * R } else { 0.002 * R };
+        jiggle(&mut p, &d, amp, &mut rng);
+        let announced = ask(&mut law, &p);
+        assert_eq!(ask(&mut law, &p), announced, "asking twice changes nothing");
+        eval(&mut law, &p, &d, R);
+        assert_eq!(announced, law.stats().rebuilt, "step {step}");
+        if announced {
+            searches += 1;
+        } else {
+            reuses += 1;
+        }
+    }
+    assert!(searches >= 3 && reuses >= 30, "both kinds occur: {searches} searches, {reuses} reuses");
+    // exact screening searches every time; fewer than two protruding spheres never
+    let mut ex = exact();
+    assert!(ask(&mut ex, &p));
+    let (low, _) = random_layer(20, 30.0 * R, R, R, 0.0, 9);
+    assert!(!ask(&mut reusing(), &low) && !ask(&mut exact(), &low));
+}

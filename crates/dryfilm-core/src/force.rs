@@ -291,6 +291,16 @@ pub trait Force: Send + Sync {
     /// is taken and when one is restored, so that a restarted run takes the
     /// same decisions as the uninterrupted one. Default: nothing cached.
     fn invalidate(&mut self) {}
+    /// Whether the next [`accumulate`](Self::accumulate) at state `sys`
+    /// will query neighbours (default: true). A law that sometimes needs no
+    /// query (e.g. one serving the step from a cached list) returns false
+    /// then, and the engine may skip building its neighbour grid for the
+    /// step and pass a [`BruteForceQuery`] instead — still correct, only
+    /// slower (O(N) per query), so a wrong `false` costs time, never
+    /// results. Called right before `accumulate` on the same state.
+    fn needs_query(&mut self, _sys: &SystemView<'_>) -> bool {
+        true
+    }
 }
 
 /// Minimum-image brute-force [`NeighbourQuery`] (O(N) per query): the
@@ -390,6 +400,9 @@ impl BodyForce for () {
     }
 }
 impl Force for () {
+    fn needs_query(&mut self, _: &SystemView<'_>) -> bool {
+        false
+    }
     fn accumulate<Q: NeighbourQuery>(
         &mut self,
         _: &SystemView<'_>,
@@ -467,6 +480,9 @@ impl<M: Force> Force for Option<M> {
     fn active(&self) -> bool {
         self.as_ref().is_some_and(M::active)
     }
+    fn needs_query(&mut self, sys: &SystemView<'_>) -> bool {
+        self.as_mut().is_some_and(|m| m.needs_query(sys))
+    }
     fn invalidate(&mut self) {
         if let Some(m) = self {
             m.invalidate();
@@ -537,6 +553,12 @@ macro_rules! impl_tuples {
             }
             fn active(&self) -> bool {
                 false $(|| self.$idx.active())+
+            }
+            fn needs_query(&mut self, sys: &SystemView<'_>) -> bool {
+                // every active member is asked (no short circuit): each sees the state
+                let mut any = false;
+                $( if self.$idx.active() { any |= self.$idx.needs_query(sys); } )+
+                any
             }
         }
     };

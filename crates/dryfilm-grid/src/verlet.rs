@@ -11,6 +11,12 @@ use std::mem::size_of;
 
 /// Smallest number of particles a rayon task handles (gather, rebuild).
 const MIN_PARTICLES_PER_TASK: usize = 1024;
+/// Fewest listed pairs a task of the parallel pair loop handles: each costs
+/// 2–15 ns (cheap reject to a DLVO evaluation), so a task is ≥ 8–60 µs of
+/// work, far above rayon's per-task overhead (~1 µs). Chunks are sized by
+/// pairs, not particles, so a scene with many neighbours per sphere (DLVO:
+/// ~20 listed pairs per sphere) splits even at the paper's 841 spheres.
+const MIN_PAIRS_PER_TASK: usize = 4096;
 /// Below this many buffered cross-chunk terms the second pass runs serially.
 const MIN_CROSS_PARALLEL: usize = 32_768;
 /// Particles per chunk of the parallel rebuild (fixed: the result does not
@@ -586,8 +592,9 @@ impl<H: History> PairList<H> {
     /// indexed): i gets `out.force` and `out.torque_i`, j gets `−out.force` and
     /// `out.torque_j`.
     ///
-    /// With `parallel`, the work runs on the ambient rayon pool in chunks of at
-    /// least 1024 particles (about four per thread); the result is
+    /// With `parallel`, the work runs on the ambient rayon pool in chunks of
+    /// consecutive particles holding at least 4096 listed pairs (about four
+    /// chunks per thread); the result is
     /// bit-identical to the serial path and independent of the thread count
     /// (see the type's docs). The parallel path scales best when storage is
     /// spatially sorted ([`spatial_order`](crate::spatial_order)): only pairs
@@ -634,8 +641,11 @@ impl<H: History> PairList<H> {
             return PairStats::default();
         }
         let chunk = if parallel {
+            // about four tasks per thread, each with at least MIN_PAIRS_PER_TASK
+            // listed pairs (the result does not depend on the split)
             let threads = rayon::current_num_threads().clamp(1, 64);
-            n.div_ceil(4 * threads).max(MIN_PARTICLES_PER_TASK)
+            let by_pairs = (MIN_PAIRS_PER_TASK as u128 * n as u128).div_ceil(self.pairs.len() as u128);
+            n.div_ceil(4 * threads).max(by_pairs.min(n as u128) as usize).max(1)
         } else {
             n
         };

@@ -3,8 +3,8 @@
 use crate::observe::{Frame, Observer};
 use dryfilm_core::error::{check_non_negative, check_positive};
 use dryfilm_core::{
-    Body, BodyForce, Domain, Environment, Error, Force, InterfaceLaw, InterfaceState, NoInterface, PairForce,
-    Particles, Result, SystemView, Vec3, WallForce, WallGeom,
+    Body, BodyForce, BruteForceQuery, Domain, Environment, Error, Force, InterfaceLaw, InterfaceState, NoInterface,
+    PairForce, Particles, Result, SystemView, Vec3, WallForce, WallGeom,
 };
 use dryfilm_grid::{spatial_order, CellGrid, PairList};
 
@@ -674,7 +674,7 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
                     .zip(self.torque.par_iter_mut())
                     .zip(self.wall_history.par_iter_mut())
                     .enumerate()
-                    .with_min_len(1024)
+                    .with_min_len(256)
                     .map(|x| {
                         let k = x.0;
                         let (ov, t, bad) = kernel(x);
@@ -716,13 +716,21 @@ impl<P: PairForce, W: WallForce, B: BodyForce, M: Force, I: Integrator> Simulati
             }
         }
         // Many-body laws see the neighbours through a cell grid.
+        // The grid is only built when a law will query it this step (the
+        // lateral capillary force serving a step from its visibility list
+        // does not); otherwise the laws get the brute-force query.
         if self.many.active() && n > 0 {
             let ring = (2.0 * self.particles.max_radius()).max(self.many.query_radius(&self.particles));
-            let grid = self.many_grid.get_or_insert_with(CellGrid::default);
-            grid.rebuild(&self.particles, &self.domain, ring)?;
-            let q = grid.query(&self.particles, &self.domain);
             let sys = SystemView { particles: &self.particles, domain: &self.domain, env: &env };
-            self.many.accumulate(&sys, &q, &mut self.force, &mut self.torque)?;
+            if self.many.needs_query(&sys) {
+                let grid = self.many_grid.get_or_insert_with(CellGrid::default);
+                grid.rebuild(&self.particles, &self.domain, ring)?;
+                let q = grid.query(&self.particles, &self.domain);
+                self.many.accumulate(&sys, &q, &mut self.force, &mut self.torque)?;
+            } else {
+                let q = BruteForceQuery { particles: &self.particles, domain: &self.domain, ring_width: ring };
+                self.many.accumulate(&sys, &q, &mut self.force, &mut self.torque)?;
+            }
         }
         self.stats = stats;
         Ok(())

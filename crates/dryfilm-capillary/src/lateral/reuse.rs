@@ -81,6 +81,12 @@ impl VisCache {
         ok
     }
 
+    /// The decision [`reusable`](Self::reusable) would take, without
+    /// advancing the age or dropping the list.
+    pub fn would_reuse(&mut self, sys: &SystemView<'_>, protr: &[bool], max_age: u64) -> bool {
+        self.check(sys, protr, max_age)
+    }
+
     fn check(&mut self, sys: &SystemView<'_>, protr: &[bool], max_age: u64) -> bool {
         let p = sys.particles;
         if !self.valid

@@ -293,6 +293,31 @@ pub struct LateralCapillary {
     stats: LateralStats,
     evaluations: u64,
     rebuilds: u64,
+    /// The answer of the last [`Force::needs_query`], for the evaluation
+    /// that follows it on the same state (saves repeating its work).
+    announced: Option<Announced>,
+}
+
+/// What [`Force::needs_query`] found, and for which state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Announced {
+    state: StateKey,
+    protruding: usize,
+    reuse: bool,
+}
+
+/// Identifies the state of one evaluation: time and interface height (bits),
+/// particle count and the address of the positions. Between the engine's
+/// `needs_query` and `accumulate` of one step none of them changes.
+type StateKey = (u64, u64, usize, usize);
+
+fn state_key(sys: &SystemView<'_>) -> StateKey {
+    (
+        sys.env.time.to_bits(),
+        sys.env.interface.height.to_bits(),
+        sys.particles.len(),
+        sys.particles.pos().as_ptr() as usize,
+    )
 }
 
 impl std::fmt::Debug for LateralCapillary {
@@ -336,6 +361,7 @@ impl LateralCapillary {
             stats: LateralStats::default(),
             evaluations: 0,
             rebuilds: 0,
+            announced: None,
         }
     }
 
@@ -532,6 +558,7 @@ impl LateralCapillary {
         if i >= n {
             return Err(Error::Inconsistent(format!("sphere index {i} out of range (n = {n})")));
         }
+        self.announced = None; // the scratch is overwritten below
         self.prepare(sys)?;
         if !self.scratch.protr[i] {
             return Ok(());
@@ -730,16 +757,20 @@ impl Force for LateralCapillary {
         self.cache.clear();
     }
     /// False when the next evaluation will not search: fewer than two
-    /// spheres protrude, or the visibility list will be reused (the same
-    /// checks as [`accumulate`](Force::accumulate), which repeats them).
+    /// spheres protrude, or the visibility list will be reused (the checks
+    /// of [`accumulate`](Force::accumulate); an `accumulate` that follows on
+    /// the same state — same time, interface height and particle storage —
+    /// takes this answer instead of repeating them).
     fn needs_query(&mut self, sys: &SystemView<'_>) -> bool {
+        self.announced = None;
         let Ok(protruding) = self.prepare(sys) else {
             return true; // accumulate reports the error
         };
-        if protruding < 2 {
-            return false;
-        }
-        !(self.rebuild_threshold > 0.0 && self.cache.would_reuse(sys, &self.scratch.protr, self.max_list_age))
+        let reuse = protruding >= 2
+            && self.rebuild_threshold > 0.0
+            && self.cache.would_reuse(sys, &self.scratch.protr, self.max_list_age);
+        self.announced = Some(Announced { state: state_key(sys), protruding, reuse });
+        protruding >= 2 && !reuse
     }
     fn accumulate<Q: NeighbourQuery>(
         &mut self,
@@ -756,7 +787,13 @@ impl Force for LateralCapillary {
                 torque.len()
             )));
         }
-        let protruding = self.prepare(sys)?;
+        // the answer of a needs_query on this state, unless the list it
+        // relied on has been dropped since
+        let announced = self.announced.take().filter(|a| a.state == state_key(sys) && (!a.reuse || self.cache.valid));
+        let protruding = match announced {
+            Some(a) => a.protruding,
+            None => self.prepare(sys)?,
+        };
         if protruding < 2 {
             self.evaluations += 1;
             self.cache.clear();
@@ -768,7 +805,14 @@ impl Force for LateralCapillary {
         let two_pi_gamma = 2.0 * PI * self.params.surface_tension();
         let law = self.law;
         let reuse = self.rebuild_threshold > 0.0;
-        if reuse && self.cache.reusable(sys, &self.scratch.protr, self.max_list_age) {
+        let reused = match announced {
+            Some(a) => {
+                self.cache.settle(a.reuse);
+                a.reuse
+            }
+            None => reuse && self.cache.reusable(sys, &self.scratch.protr, self.max_list_age),
+        };
+        if reused {
             self.cache.evaluate(&self.scratch.charge, law, two_pi_gamma, force);
             self.stats.protruding = protruding;
             self.stats.rebuilt = false;

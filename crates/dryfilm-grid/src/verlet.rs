@@ -644,8 +644,8 @@ impl<H: History> PairList<H> {
             // about four tasks per thread, each with at least MIN_PAIRS_PER_TASK
             // listed pairs (the result does not depend on the split)
             let threads = rayon::current_num_threads().clamp(1, 64);
-            let by_pairs = (MIN_PAIRS_PER_TASK as u128 * n as u128).div_ceil(self.pairs.len() as u128);
-            n.div_ceil(4 * threads).max(by_pairs.min(n as u128) as usize).max(1)
+            let pairs_per_particle = self.pairs.len().div_ceil(n);
+            n.div_ceil(4 * threads).max(MIN_PAIRS_PER_TASK.div_ceil(pairs_per_particle))
         } else {
             n
         };

@@ -400,7 +400,7 @@ pub struct CapillarySection {
     /// once a protruding sphere has moved horizontally by this fraction of
     /// a radius, and reused in between (forces follow the current
     /// positions and charges; only β is frozen). 0 searches at every step
-    /// (exact screening, 3–40× slower). A numerical approximation the
+    /// (exact screening: the paper presets' step 4–6× dearer, measured). A numerical approximation the
     /// paper does not make; its measured error is in docs/physics.md.
     pub lateral_rebuild_threshold: f64,
 }

@@ -362,6 +362,9 @@ fn order_plot_leaves_out_layers_too_small_for_order_metrics() {
         }
         let n2 = csv.series().column("n_layer2").unwrap();
         assert!(n2.iter().all(|&n| n == k as f64), "layer 2 holds the {k} spheres on top: {n2:?}");
+        // the CSV has finite order metrics for it: leaving it out is the plot's choice
+        let iof2 = csv.series().column("iof_layer2").unwrap();
+        assert!(iof2.iter().all(|v| v.is_finite()), "layer-2 IOF in the CSV: {iof2:?}");
         count_color(&order_vs_thickness(csv.series()).unwrap().render().unwrap(), PALETTE[1], 10)
     };
     let small = MIN_LAYER_FOR_ORDER - 1;

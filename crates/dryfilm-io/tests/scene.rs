@@ -250,6 +250,11 @@ fn invalid_cases() -> Vec<(&'static str, Edit, &'static str)> {
             "`forces.capillary.capillary_length_mm` = 0",
         ),
         (
+            "lateral rebuild threshold",
+            |s| s.forces.capillary.lateral_rebuild_threshold = -0.1,
+            "`forces.capillary.lateral_rebuild_threshold` = -0.1: must be >= 0",
+        ),
+        (
             "brownian without drag",
             |s| s.forces.drag.enabled = false,
             "forces.brownian.enabled = true requires forces.drag.enabled = true",

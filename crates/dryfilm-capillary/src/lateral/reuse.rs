@@ -73,12 +73,18 @@ impl VisCache {
     /// failure the list is dropped.
     pub fn reusable(&mut self, sys: &SystemView<'_>, protr: &[bool], max_age: u64) -> bool {
         let ok = self.check(sys, protr, max_age);
-        if ok {
+        self.settle(ok);
+        ok
+    }
+
+    /// Acts on a reuse decision taken by [`check`](Self::check): advances
+    /// the age (reuse) or drops the list.
+    pub fn settle(&mut self, reuse: bool) {
+        if reuse {
             self.age += 1;
         } else {
             self.clear();
         }
-        ok
     }
 
     /// The decision [`reusable`](Self::reusable) would take, without

@@ -36,20 +36,11 @@ pub const RUNS_TABLE: &str = "runs.csv";
 /// Points of the common h/d grid on which IOF curves are compared.
 pub const CURVE_POINTS: usize = 101;
 
-/// A scalar observable of a run: (name, axis label, value).
-type Observable = (&'static str, &'static str, fn(&Metrics) -> f64);
-
-/// The scalar observables, in table order.
-pub const OBSERVABLES: [Observable; 8] = [
-    ("fraction_on_substrate", "|Δ fraction on the substrate|", |m| m.fraction_on_substrate),
-    ("count_layer1", "|Δ count of layer 1|", |m| m.layer(1).map_or(0.0, |l| l.count as f64)),
-    ("count_layer2", "|Δ count of layer 2|", |m| m.layer(2).map_or(0.0, |l| l.count as f64)),
-    ("iof_layer1", "|Δ IOF of layer 1|", |m| m.layer(1).map_or(f64::NAN, |l| l.iof)),
-    ("iof_layer2", "|Δ IOF of layer 2|", |m| m.layer(2).map_or(f64::NAN, |l| l.iof)),
-    ("psi6_mean_layer1", "|Δ ⟨|ψ₆|⟩ of layer 1|", |m| m.layer(1).map_or(f64::NAN, |l| l.psi6_mean)),
-    ("psi6_mean_layer2", "|Δ ⟨|ψ₆|⟩ of layer 2|", |m| m.layer(2).map_or(f64::NAN, |l| l.psi6_mean)),
-    ("h_rise_layer1", "|Δ h/d of the deposition rise|", |m| m.h_rise),
-];
+/// The scalar observables, in table order: the studies' common list
+/// ([`collect::OBSERVABLES`]) less those that follow from another one.
+pub fn observables() -> impl Iterator<Item = &'static collect::Observable> {
+    collect::OBSERVABLES.iter().filter(|o| o.in_precision)
+}
 
 /// The name of the curve observable.
 pub const CURVE: &str = "iof_curve_layer1";
@@ -188,10 +179,10 @@ pub fn write(study: &Study, records: &[RunRecord]) -> CliResult<(Vec<PathBuf>, V
     for s in &study.settings {
         let ms = finished(s.index);
         costs.push(if ms.is_empty() { None } else { Some(cost(&ms)) });
-        for (name, _, f) in OBSERVABLES {
-            let x = Sample::of(&ms.iter().map(|m| f(m)).collect::<Vec<_>>());
-            let y = Sample::of(&ref_m.iter().map(|m| f(m)).collect::<Vec<_>>());
-            rows.push(Row { setting: s.index, observable: name, x, y, d: stats::welch(&x, &y) });
+        for o in observables() {
+            let x = Sample::of(&ms.iter().map(|m| (o.value)(m)).collect::<Vec<_>>());
+            let y = Sample::of(&ref_m.iter().map(|m| (o.value)(m)).collect::<Vec<_>>());
+            rows.push(Row { setting: s.index, observable: o.key, x, y, d: stats::welch(&x, &y) });
         }
         let xc: Vec<&[(f64, f64)]> = ms.iter().map(|m| m.iof_curve.as_slice()).collect();
         let yc: Vec<&[(f64, f64)]> = ref_m.iter().map(|m| m.iof_curve.as_slice()).collect();
@@ -319,15 +310,14 @@ pub fn write(study: &Study, records: &[RunRecord]) -> CliResult<(Vec<PathBuf>, V
     let plots_dir = study.dir.join("plots");
     let ref_wall = costs[reference].map_or(f64::NAN, |c| c.wall_time_s);
     let mut panels = Vec::new();
-    let labels: Vec<(&str, &str)> = OBSERVABLES
-        .iter()
-        .map(|o| (o.0, o.1))
-        .chain(std::iter::once((CURVE, "RMS distance of the layer-1 IOF(h/d) curve")))
+    let labels: Vec<(&str, String)> = observables()
+        .map(|o| (o.key, format!("|Δ {}|", o.quantity.trim_end_matches(" [-]"))))
+        .chain(std::iter::once((CURVE, "RMS distance of the layer-1 IOF(h/d) curve".to_string())))
         .collect();
-    for (name, label) in labels {
+    for (name, label) in &labels {
         let pts: Vec<CostPoint> = rows
             .iter()
-            .filter(|r| r.observable == name && r.setting != reference)
+            .filter(|r| r.observable == *name && r.setting != reference)
             .filter_map(|r| {
                 let c = costs[r.setting]?;
                 let inside = r.d.within_noise == Some(true);
@@ -369,7 +359,7 @@ pub fn write(study: &Study, records: &[RunRecord]) -> CliResult<(Vec<PathBuf>, V
         "wall/run [s]",
         "particle-st/s",
         "steps",
-        OBSERVABLES.len() + 1
+        observables().count() + 1
     );
     for s in &study.settings {
         let name = &names[s.index];

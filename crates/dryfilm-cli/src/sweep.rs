@@ -29,21 +29,6 @@ pub const TABLE: &str = "sweep.csv";
 /// monolayer and a bilayer on the map: half of an ideal bilayer's 0.5.
 pub const BILAYER_THRESHOLD: f64 = 0.25;
 
-/// One metric of a run: (title, axis label, value).
-type Metric = (&'static str, &'static str, fn(&collect::Metrics) -> f64);
-
-const METRICS: [Metric; 9] = [
-    ("On the substrate", "fraction on the substrate [-]", |m| m.fraction_on_substrate),
-    ("Above layer 1", "fraction above layer 1 [-]", |m| m.fraction_above_layer1()),
-    ("Layer 1 count", "spheres in layer 1 [-]", |m| m.layer(1).map_or(0.0, |l| l.count as f64)),
-    ("Layer 2 count", "spheres in layer 2 [-]", |m| m.layer(2).map_or(0.0, |l| l.count as f64)),
-    ("Layer 1 IOF", "IOF of layer 1 [-]", |m| m.layer(1).map_or(f64::NAN, |l| l.iof)),
-    ("Layer 2 IOF", "IOF of layer 2 [-]", |m| m.layer(2).map_or(f64::NAN, |l| l.iof)),
-    ("Layer 1 hexatic order", "⟨|ψ₆|⟩ of layer 1 [-]", |m| m.layer(1).map_or(f64::NAN, |l| l.psi6_mean)),
-    ("Layer 2 hexatic order", "⟨|ψ₆|⟩ of layer 2 [-]", |m| m.layer(2).map_or(f64::NAN, |l| l.psi6_mean)),
-    ("Deposition rise", "h/d where layer-1 IOF reaches half its final value [-]", |m| m.h_rise),
-];
-
 /// The distinct values of varied key `i` in `--vary` order, and whether
 /// they are all numbers.
 fn axis(records: &[RunRecord], i: usize) -> (Vec<String>, bool) {
@@ -107,7 +92,7 @@ pub fn write(study: &Study, records: &[RunRecord]) -> CliResult<(Vec<PathBuf>, V
             }
         }
         let mut panels = Vec::new();
-        for (title, y_label, f) in METRICS {
+        for o in &collect::OBSERVABLES {
             let mut curves = Vec::new();
             for g in &groups {
                 let mut bars = Vec::new();
@@ -115,7 +100,7 @@ pub fn write(study: &Study, records: &[RunRecord]) -> CliResult<(Vec<PathBuf>, V
                     let ys: Vec<f64> = finished
                         .iter()
                         .filter(|r| &r.values[i] == v && &group_of(r) == g)
-                        .filter_map(|r| r.metrics.as_ref().map(f))
+                        .filter_map(|r| r.metrics.as_ref().map(o.value))
                         .collect();
                     let s = Sample::of(&ys);
                     if s.n > 0 {
@@ -125,7 +110,7 @@ pub fn write(study: &Study, records: &[RunRecord]) -> CliResult<(Vec<PathBuf>, V
                 let label = if g.is_empty() { "mean ± s.d. over seeds".to_string() } else { g.clone() };
                 curves.push((label, bars));
             }
-            panels.push(plots::with_error_bars(title, &x_label, y_label, &curves));
+            panels.push(plots::with_error_bars(o.title, &x_label, o.quantity, &curves));
         }
         let path = plots_dir.join(format!("sweep_vs_{}.png", file_part(&columns[i])));
         match plot_panels(&panels, 3).save_png(&path) {

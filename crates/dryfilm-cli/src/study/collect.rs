@@ -35,6 +35,89 @@ impl RunStatus {
     }
 }
 
+/// A final scalar of a run that the study tables and pictures show.
+#[derive(Clone, Copy)]
+pub struct Observable {
+    /// Its column name in `precision.csv` (snake case).
+    pub key: &'static str,
+    /// Its panel title in the sweep's pictures.
+    pub title: &'static str,
+    /// What it is, for axis labels, with its unit where it has one.
+    pub quantity: &'static str,
+    /// Whether a precision study reports its error (false: it follows from another one).
+    pub in_precision: bool,
+    /// Its value of a run.
+    pub value: fn(&Metrics) -> f64,
+}
+
+/// The final scalars of a run, in table order: one list for `dryfilm
+/// sweep` (every entry) and `dryfilm precision` (those `in_precision`).
+pub const OBSERVABLES: [Observable; 9] = [
+    Observable {
+        key: "fraction_on_substrate",
+        title: "On the substrate",
+        quantity: "fraction on the substrate [-]",
+        in_precision: true,
+        value: |m| m.fraction_on_substrate,
+    },
+    Observable {
+        key: "fraction_above_layer1",
+        title: "Above layer 1",
+        quantity: "fraction above layer 1 [-]",
+        in_precision: false,
+        value: |m| m.fraction_above_layer1(),
+    },
+    Observable {
+        key: "count_layer1",
+        title: "Layer 1 count",
+        quantity: "spheres in layer 1 [-]",
+        in_precision: true,
+        value: |m| m.layer(1).map_or(0.0, |l| l.count as f64),
+    },
+    Observable {
+        key: "count_layer2",
+        title: "Layer 2 count",
+        quantity: "spheres in layer 2 [-]",
+        in_precision: true,
+        value: |m| m.layer(2).map_or(0.0, |l| l.count as f64),
+    },
+    Observable {
+        key: "iof_layer1",
+        title: "Layer 1 IOF",
+        quantity: "IOF of layer 1 [-]",
+        in_precision: true,
+        value: |m| m.layer(1).map_or(f64::NAN, |l| l.iof),
+    },
+    Observable {
+        key: "iof_layer2",
+        title: "Layer 2 IOF",
+        quantity: "IOF of layer 2 [-]",
+        in_precision: true,
+        value: |m| m.layer(2).map_or(f64::NAN, |l| l.iof),
+    },
+    Observable {
+        key: "psi6_mean_layer1",
+        title: "Layer 1 hexatic order",
+        quantity: "⟨|ψ₆|⟩ of layer 1 [-]",
+        in_precision: true,
+        value: |m| m.layer(1).map_or(f64::NAN, |l| l.psi6_mean),
+    },
+    Observable {
+        key: "psi6_mean_layer2",
+        title: "Layer 2 hexatic order",
+        quantity: "⟨|ψ₆|⟩ of layer 2 [-]",
+        in_precision: true,
+        value: |m| m.layer(2).map_or(f64::NAN, |l| l.psi6_mean),
+    },
+    Observable {
+        key: "h_rise_layer1",
+        title: "Deposition rise",
+        quantity: "h/d where layer-1 IOF reaches half its final value [-]",
+        in_precision: true,
+        value: |m| m.h_rise,
+    },
+];
+
 /// The final metrics of a finished run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Metrics {

@@ -131,6 +131,7 @@ impl Bridge {
     /// No bridge, not seen wet.
     pub const NONE: Self = Self { volume: 0.0, wet: false };
     /// A bridge of volume `volume` \[m³\].
+    #[must_use]
     pub const fn of_volume(volume: f64) -> Self {
         Self { volume, wet: false }
     }

@@ -162,6 +162,7 @@ pub fn write(study: &Study, records: &[RunRecord]) -> CliResult<(Vec<PathBuf>, V
 }
 
 /// A key as part of a file name (`integrator.dt_ns` → `integrator.dt_ns`, other characters → `_`).
+#[must_use]
 pub fn file_part(key: &str) -> String {
     key.chars().map(|c| if c.is_ascii_alphanumeric() || "._-".contains(c) { c } else { '_' }).collect()
 }

@@ -202,6 +202,7 @@ impl AdvisorInput {
 
     /// The reference load as a force \[N\]: the given force, or the Hertz
     /// force of the sphere–sphere contact at the given overlap.
+    #[must_use]
     pub fn reference_force(&self) -> f64 {
         match self.load {
             ContactLoad::Force(f) => f,

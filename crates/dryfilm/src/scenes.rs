@@ -93,6 +93,7 @@ pub struct Preset {
 
 impl Preset {
     /// The preset's full scene.
+    #[must_use]
     pub fn scene(&self) -> SceneFile {
         (self.make)()
     }
@@ -143,12 +144,14 @@ fn recommended(mut s: SceneFile, name: &str, what: &str) -> SceneFile {
 
 /// `recommended-monolayer`: [`SceneFile::paper_monolayer`] with rotational
 /// drag, BAOAB at dt = [`RECOMMENDED_DT_NS`].
+#[must_use]
 pub fn recommended_monolayer() -> SceneFile {
     recommended(SceneFile::paper_monolayer(), "recommended-monolayer", "paper monolayer (coverage 1.0)")
 }
 
 /// `recommended-bilayer`: [`SceneFile::paper_bilayer`] with rotational drag,
 /// BAOAB at dt = [`RECOMMENDED_DT_NS`].
+#[must_use]
 pub fn recommended_bilayer() -> SceneFile {
     recommended(SceneFile::paper_bilayer(), "recommended-bilayer", "paper bilayer (coverage 2.0)")
 }
@@ -394,6 +397,7 @@ pub struct StopRule {
 
 impl StopRule {
     /// The stop rule of `scene`.
+    #[must_use]
     pub fn of(scene: &SceneFile) -> Self {
         Self { end_time: scene.end_time(), h_over_d: scene.run.stop_at_h_over_d }
     }
@@ -401,12 +405,14 @@ impl StopRule {
     /// True when a run at `time` \[s\] with step `dt` \[s\] and film thickness
     /// ratio `h_over_d` \[-\] is done (the step closest to the end time from
     /// below or on it ends the run, as in [`Simulation::run_to_time`]).
+    #[must_use]
     pub fn reached(&self, time: f64, dt: f64, h_over_d: f64) -> bool {
         self.end_time.is_some_and(|t| time + 0.5 * dt >= t || dt == 0.0) || self.h_over_d.is_some_and(|x| h_over_d <= x)
     }
 
     /// The step count at which the end time is reached with step `dt` \[s\]
     /// (`None` without an end time); for progress estimates.
+    #[must_use]
     pub fn end_step(&self, dt: f64) -> Option<u64> {
         self.end_time.map(|t| if dt > 0.0 { (t / dt - 0.5).ceil().max(0.0) as u64 } else { 0 })
     }

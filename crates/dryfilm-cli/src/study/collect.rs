@@ -25,6 +25,7 @@ pub enum RunStatus {
 
 impl RunStatus {
     /// The word in the tables.
+    #[must_use]
     pub fn as_str(&self) -> &'static str {
         match self {
             RunStatus::Finished => "finished",
@@ -158,6 +159,7 @@ pub struct LayerMetrics {
 
 impl Metrics {
     /// Particle-steps per second of stepping wall time over the whole run \[1/s\].
+    #[must_use]
     pub fn particle_steps_per_s(&self) -> f64 {
         if self.wall_time_s > 0.0 {
             self.n_total as f64 * self.steps as f64 / self.wall_time_s
@@ -166,10 +168,12 @@ impl Metrics {
         }
     }
     /// Fraction of spheres above layer 1 (upper layers and suspended) \[-\].
+    #[must_use]
     pub fn fraction_above_layer1(&self) -> f64 {
         1.0 - self.fraction_on_substrate
     }
     /// Layer `k` (1-based), when it exists.
+    #[must_use]
     pub fn layer(&self, k: usize) -> Option<&LayerMetrics> {
         self.layers.get(k.wrapping_sub(1))
     }
@@ -199,6 +203,7 @@ pub struct RunRecord {
 pub const MEDIAN_HALF: usize = 10;
 
 /// Running median of `xs` over windows of `2 half + 1` samples (shorter at the ends).
+#[must_use]
 pub fn median_smooth(xs: &[f64], half: usize) -> Vec<f64> {
     (0..xs.len())
         .map(|k| {
@@ -213,6 +218,7 @@ pub fn median_smooth(xs: &[f64], half: usize) -> Vec<f64> {
 /// rows (in drying order) where layer 1 holds at least half of its final
 /// count `final_count` and the IOF is defined, smoothed by a running median
 /// of 21 samples. Returns (h/d, smoothed IOF) pairs.
+#[must_use]
 pub fn layer1_curve(ts: &dryfilm::io::TimeSeries, final_count: usize) -> Vec<(f64, f64)> {
     let (Some(h), Some(n), Some(iof)) = (ts.index("h_over_d"), ts.index("n_layer1"), ts.index("iof_layer1")) else {
         return Vec::new();
@@ -231,6 +237,7 @@ pub fn layer1_curve(ts: &dryfilm::io::TimeSeries, final_count: usize) -> Vec<(f6
 /// h/d (the earliest time) at which it reaches half of its final value
 /// (`h50` of `scripts/reproduce.py`); NaN for an empty curve or a final
 /// value ≤ 0.
+#[must_use]
 pub fn rise(curve: &[(f64, f64)], fraction: f64) -> f64 {
     let Some(&(_, last)) = curve.last() else { return f64::NAN };
     if last <= 0.0 {
@@ -271,6 +278,7 @@ fn read_summary(rd: &RunDir) -> Option<RunSummaryJson> {
 }
 
 /// Reads every run folder of `study`.
+#[must_use]
 pub fn collect(study: &Study) -> Vec<RunRecord> {
     (0..study.runs.len())
         .map(|k| {
@@ -323,6 +331,7 @@ pub struct Completeness {
 
 impl Completeness {
     /// Of `records`.
+    #[must_use]
     pub fn of(records: &[RunRecord]) -> Self {
         let mut c = Self::default();
         for r in records {
@@ -336,10 +345,12 @@ impl Completeness {
         c
     }
     /// True when every run finished.
+    #[must_use]
     pub fn complete(&self) -> bool {
         self.failed.is_empty() && self.missing.is_empty() && self.unfinished.is_empty()
     }
     /// A report: one line of counts, then one line per run that is not finished.
+    #[must_use]
     pub fn report(&self, study_dir: &Path) -> String {
         let rel = |p: &Path| p.strip_prefix(study_dir).unwrap_or(p).display().to_string();
         let total = self.finished + self.failed.len() + self.missing.len() + self.unfinished.len();
@@ -368,6 +379,7 @@ impl Completeness {
 }
 
 /// A CSV cell: the text, quoted when it holds a comma, a quote or a line break.
+#[must_use]
 pub fn cell(s: &str) -> String {
     if s.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", s.replace('"', "\"\""))
@@ -377,6 +389,7 @@ pub fn cell(s: &str) -> String {
 }
 
 /// A number for a CSV cell (shortest round-trip form; empty for NaN).
+#[must_use]
 pub fn num(x: f64) -> String {
     if x.is_finite() {
         format!("{x}")
@@ -395,6 +408,7 @@ pub fn write_table(path: &Path, text: &str) -> CliResult<()> {
 /// The per-run table (`sweep.csv`; `runs.csv` of a precision study): one
 /// row per run with the varied keys (scene units), the seed, the status,
 /// the cost and the final per-layer metrics of `layers` layers.
+#[must_use]
 pub fn runs_table(study: &Study, records: &[RunRecord], layers: usize) -> String {
     let mut header: Vec<String> = vec!["run".into(), "setting".into()];
     header.extend(study.varied_columns());
@@ -473,6 +487,7 @@ pub fn runs_table(study: &Study, records: &[RunRecord], layers: usize) -> String
 
 /// The number of layers with columns: the most any finished run has, at
 /// least 2, at most 5.
+#[must_use]
 pub fn table_layers(records: &[RunRecord]) -> usize {
     records.iter().filter_map(|r| r.metrics.as_ref()).map(|m| m.layers.len()).max().unwrap_or(0).clamp(2, 5)
 }

@@ -68,6 +68,7 @@ pub enum StudyKind {
 
 impl StudyKind {
     /// The command's name.
+    #[must_use]
     pub fn as_str(self) -> &'static str {
         match self {
             StudyKind::Sweep => "sweep",
@@ -462,6 +463,7 @@ impl Study {
     }
 
     /// The folder of run `k`.
+    #[must_use]
     pub fn run_dir(&self, k: usize) -> PathBuf {
         self.dir.join(&self.runs[k].rel)
     }
@@ -485,6 +487,7 @@ impl Study {
     /// The value each varied key has in run `k`'s scene (the scene key's
     /// value in its unit, e.g. `0.005` for `integrator.dt=5ps`; strings
     /// without quotes).
+    #[must_use]
     pub fn varied_values(&self, k: usize) -> Vec<String> {
         let Ok(scene) = self.scene_of(k, 1) else {
             return vec![String::new(); self.spec.vary.len()];
@@ -499,6 +502,7 @@ impl Study {
     }
 
     /// The column name of each varied key: its (first) scene key.
+    #[must_use]
     pub fn varied_columns(&self) -> Vec<String> {
         self.schema_keys.iter().zip(&self.spec.vary).map(|(p, v)| p.first().cloned().unwrap_or(v.key.clone())).collect()
     }
@@ -593,6 +597,7 @@ pub enum Outcome {
 
 /// The failure recorded in `rd` by an earlier attempt: `summary.json` with
 /// status `failed`, or [`ERROR_FILE`].
+#[must_use]
 pub fn recorded_failure(rd: &RunDir) -> Option<String> {
     if let Ok(text) = std::fs::read_to_string(rd.file(ERROR_FILE)) {
         return Some(text.trim().to_string());

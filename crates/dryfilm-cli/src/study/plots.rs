@@ -210,6 +210,7 @@ pub struct CostPoint {
 
 /// The points of `pts` on the Pareto front of (wall, error): none is both
 /// cheaper and more accurate (indices, cheapest first).
+#[must_use]
 pub fn pareto_front(pts: &[CostPoint]) -> Vec<usize> {
     let ok = |p: &CostPoint| p.wall.is_finite() && p.error.is_finite() && p.wall > 0.0 && p.error > 0.0;
     let mut idx: Vec<usize> = (0..pts.len()).filter(|&i| ok(&pts[i])).collect();
@@ -229,6 +230,7 @@ pub fn pareto_front(pts: &[CostPoint]) -> Vec<usize> {
 /// markers: inside the noise, plotted at the noise level t·SE, an upper
 /// bound), the Pareto front dashed, and the reference's wall time as a
 /// dotted vertical line.
+#[must_use]
 pub fn error_vs_wall(title: &str, y_label: &str, pts: &[CostPoint], reference_wall: f64) -> LinePlot {
     let lg = |v: f64| if v > 0.0 { v.log10() } else { f64::NAN };
     let finite: Vec<&CostPoint> = pts.iter().filter(|q| lg(q.wall).is_finite() && lg(q.error).is_finite()).collect();

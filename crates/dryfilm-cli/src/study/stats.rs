@@ -25,6 +25,7 @@ pub struct Sample {
 
 impl Sample {
     /// Of the finite values of `xs`.
+    #[must_use]
     pub fn of(xs: &[f64]) -> Self {
         let v: Vec<f64> = xs.iter().copied().filter(|x| x.is_finite()).collect();
         let n = v.len();
@@ -37,6 +38,7 @@ impl Sample {
         Self { n, mean, sd }
     }
     /// Standard error of the mean s / √n (NaN below 2 values).
+    #[must_use]
     pub fn se(&self) -> f64 {
         self.sd / (self.n as f64).sqrt()
     }
@@ -45,6 +47,7 @@ impl Sample {
 /// The two-sided `level` quantile factor of Student's t with `df` degrees
 /// of freedom: t such that P(|T| ≤ t) = level (12.706 for df = 1, 1.960
 /// for df → ∞ at 95 %). NaN for df ≤ 0 or NaN.
+#[must_use]
 pub fn t_factor(level: f64, df: f64) -> f64 {
     if df.is_nan() || df <= 0.0 {
         return f64::NAN;
@@ -86,6 +89,7 @@ impl Difference {
 }
 
 /// Welch's comparison of `x` with `y` (e.g. a setting with the reference).
+#[must_use]
 pub fn welch(x: &Sample, y: &Sample) -> Difference {
     let delta = x.mean - y.mean;
     if x.n < 2 || y.n < 2 || !delta.is_finite() {

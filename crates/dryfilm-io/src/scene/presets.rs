@@ -9,12 +9,14 @@ impl SceneFile {
     /// 15 µs, dt = 0.01 ns, explicit Euler, ζ = −50 mV, 20 °C, μ = 1e-3 Pa s,
     /// θ = 60°, friction 0.2 / 0.02; assumed: silica, e = 0.5, γ = 72.75 mN/m,
     /// ε_r = 80.2, 1 mM, A = 0.8e-20 J, H_min = 0.4 nm.
+    #[must_use]
     pub fn paper_monolayer() -> Self {
         Self::paper(841, "paper-monolayer", "Fujita & Yamaguchi, coverage ratio 1.0 (841 spheres, phi = 0.2)")
     }
 
     /// The paper's bilayer scene (coverage 2.0): as
     /// [`SceneFile::paper_monolayer`] with 1683 spheres.
+    #[must_use]
     pub fn paper_bilayer() -> Self {
         Self::paper(1683, "paper-bilayer", "Fujita & Yamaguchi, coverage ratio 2.0 (1683 spheres, phi = 0.4)")
     }

@@ -143,10 +143,12 @@ pub struct ExplicitSphere {
 
 impl ExplicitSphere {
     /// Centre \[m\].
+    #[must_use]
     pub fn position(&self) -> Vec3 {
         Vec3::new(nm(self.x_nm), nm(self.y_nm), nm(self.z_nm))
     }
     /// Radius \[m\].
+    #[must_use]
     pub fn radius(&self) -> f64 {
         nm(self.radius_nm)
     }
@@ -420,14 +422,17 @@ impl Default for CapillarySection {
 
 impl CapillarySection {
     /// Surface tension \[N/m\].
+    #[must_use]
     pub fn surface_tension(&self) -> f64 {
         mn_per_m(self.surface_tension_mn_per_m)
     }
     /// Contact angle \[rad\].
+    #[must_use]
     pub fn contact_angle(&self) -> f64 {
         self.contact_angle_deg.to_radians()
     }
     /// Inverse capillary length q \[1/m\].
+    #[must_use]
     pub fn inverse_capillary_length(&self) -> f64 {
         1e3 / self.capillary_length_mm
     }
@@ -435,14 +440,17 @@ impl CapillarySection {
 
 impl DlvoSection {
     /// Particle zeta potential \[V\].
+    #[must_use]
     pub fn zeta(&self) -> f64 {
         self.zeta_mv * 1e-3
     }
     /// Substrate zeta potential \[V\].
+    #[must_use]
     pub fn substrate_zeta(&self) -> f64 {
         self.substrate_zeta_mv * 1e-3
     }
     /// Van der Waals gap clamp \[m\].
+    #[must_use]
     pub fn h_min(&self) -> f64 {
         nm(self.h_min_nm)
     }
@@ -554,26 +562,32 @@ impl DrySection {
         dryfilm_core::Air::new(self.air_viscosity_pa_s, nm(self.air_mean_free_path_nm), temperature)
     }
     /// Dry van der Waals gap clamp \[m\].
+    #[must_use]
     pub fn h_min(&self) -> f64 {
         nm(self.h_min_nm)
     }
     /// Bridge volume \[m³\] when fixed.
+    #[must_use]
     pub fn bridge_volume(&self) -> Option<f64> {
         self.bridge_volume_nm3.map(|v| v * 1e-27)
     }
     /// Whether air drag is on (master switch and `air_drag`).
+    #[must_use]
     pub fn air_drag_on(&self) -> bool {
         self.enabled && self.air_drag
     }
     /// Whether the double layer acts between wet spheres only.
+    #[must_use]
     pub fn no_double_layer_on(&self) -> bool {
         self.enabled && self.no_double_layer
     }
     /// Whether the dry van der Waals constants are used.
+    #[must_use]
     pub fn van_der_waals_on(&self) -> bool {
         self.enabled && self.van_der_waals
     }
     /// Whether capillary bridges are on.
+    #[must_use]
     pub fn bridges_on(&self) -> bool {
         self.enabled && self.bridges
     }
@@ -598,6 +612,7 @@ pub enum SchemeName {
 
 impl SchemeName {
     /// The name in scene files and on the command line.
+    #[must_use]
     pub const fn as_str(self) -> &'static str {
         match self {
             SchemeName::ExplicitEuler => "explicit-euler",
@@ -771,6 +786,7 @@ fn pairs<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<Vec<[f64; 2]>, 
 /// sphere in a hexagonally close-packed monolayer is (√3/2) d²). The scene
 /// rounds it down ([`SceneFile::apply_coverage`]). For the paper's box
 /// (1350 nm, r = 25 nm) it is 841.8 at coverage 1.
+#[must_use]
 pub fn spheres_for_coverage(coverage: f64, lx_nm: f64, ly_nm: f64, radius_nm: f64) -> f64 {
     let d = 2.0 * radius_nm;
     coverage * lx_nm * ly_nm / (0.5 * 3f64.sqrt() * d * d)
@@ -779,6 +795,7 @@ pub fn spheres_for_coverage(coverage: f64, lx_nm: f64, ly_nm: f64, radius_nm: f6
 /// [`spheres_for_coverage`] rounded down (with a relative slack of 1e-9,
 /// so that a count that is whole up to rounding is not lost), or `None`
 /// when it is not a finite number in 0..=2⁶³.
+#[must_use]
 pub fn count_for_coverage(coverage: f64, lx_nm: f64, ly_nm: f64, radius_nm: f64) -> Option<usize> {
     let x = spheres_for_coverage(coverage, lx_nm, ly_nm, radius_nm);
     (0.0..9.2e18).contains(&x).then(|| (x * (1.0 + 1e-9)).floor() as usize)
@@ -788,6 +805,7 @@ impl SceneFile {
     /// The sphere count that `particles.coverage` gives in this box, when
     /// the scene has a coverage, a `[particles.random]` recipe and values
     /// that give a finite count (see [`count_for_coverage`]).
+    #[must_use]
     pub fn coverage_count(&self) -> Option<usize> {
         let c = self.particles.coverage?;
         let r = self.particles.random.as_ref()?;
@@ -836,6 +854,7 @@ impl SceneFile {
     }
 
     /// Initial film thickness h(0) \[m\] (NaN when the interface section is invalid).
+    #[must_use]
     pub fn initial_height(&self) -> f64 {
         match (&self.interface.constant_rate, &self.interface.tabulated) {
             (Some(c), None) => nm(c.h0_nm),
@@ -845,6 +864,7 @@ impl SceneFile {
     }
 
     /// Time step \[s\].
+    #[must_use]
     pub fn dt(&self) -> f64 {
         ns(self.integrator.dt_ns)
     }
@@ -855,6 +875,7 @@ impl SceneFile {
     }
 
     /// Number of spheres the scene creates (recipe count or explicit list length).
+    #[must_use]
     pub fn sphere_count(&self) -> usize {
         match &self.particles.random {
             Some(r) => r.count,
@@ -865,6 +886,7 @@ impl SceneFile {
     /// Radii of the spheres to create \[m\], in order (recipe or explicit
     /// list). Allocates one `f64` per sphere: check the scene first
     /// ([`SceneFile::check`](super::SceneFile::check) bounds the count).
+    #[must_use]
     pub fn radii(&self) -> Vec<f64> {
         match &self.particles.random {
             Some(r) => vec![nm(r.radius_nm); r.count],
@@ -881,6 +903,7 @@ impl SceneFile {
     }
 
     /// Reference diameter d for h/d \[m\]: twice the mean radius (NaN without spheres).
+    #[must_use]
     pub fn diameter(&self) -> f64 {
         match &self.particles.random {
             // The same sum as over `radii()` (bit for bit), without the allocation.

@@ -127,6 +127,7 @@ impl Issue {
     /// error of a fixed field whose value prints short (that error prints
     /// every digit: 1e300 as 301 of them), [`Error::Scene`] with the field
     /// and the message otherwise.
+    #[must_use]
     pub fn to_error(&self) -> Error {
         match self.param {
             Some((name, value, range)) if format!("{value}").len() <= 24 => Error::invalid(name, value, range),
@@ -152,6 +153,7 @@ pub struct Diagnostics {
 
 impl Diagnostics {
     /// True without errors.
+    #[must_use]
     pub fn is_ok(&self) -> bool {
         self.errors.is_empty()
     }
@@ -237,6 +239,7 @@ impl SceneFile {
     /// Checks every value and every combination; returns all errors and
     /// warnings (see the [module docs](self)). Never panics, whatever the
     /// values.
+    #[must_use]
     pub fn check(&self) -> Diagnostics {
         let mut c = Ck::default();
         self.check_top(&mut c);

@@ -322,6 +322,7 @@ impl SceneFile {
 
     /// An upper bound on the steps of the run (from the end time, or from
     /// the constant-rate interface reaching the h/d stop), when known.
+    #[must_use]
     pub fn step_bound(&self) -> Option<f64> {
         let dt_ns = self.integrator.dt_ns;
         if !(dt_ns.is_finite() && dt_ns > 0.0) {

@@ -491,3 +491,126 @@ fn bridge_forms_on_emergence_pulls_off_at_its_contact_force_and_breaks_at_the_ru
     println!("dry laws off: bridge volume {v_off}, pull-off {:.4} nN", f_off * 1e9);
     assert!(v_off == 0.0 && f_off < 0.05 * f_max);
 }
+
+/// One sphere resting on the substrate while the last of the film
+/// evaporates (h: 0.5 nm → 0 at 1 m/s), the paper's laws with the dry ones
+/// on, BAOAB without noise. Once h = 0 the film is gone: the sphere must be
+/// dry at every step although its adhesion presses it into the substrate
+/// (z − r < 0), and it must settle at the Hertz overlap under that adhesion,
+/// the substrate bridge's contact force plus the dry van der Waals force at
+/// D₀: F = 4πγr cos θ + A r/(6D₀²) = 21.4 nN, δ = (3F/(4E*√r))^{2/3} with
+/// 1/E* = 2(1 − ν²)/E (silica on glass = silica) = 0.194 nm. A sphere taken
+/// as wet while its bottom dips below the substrate keeps the double layer
+/// and loses the bridge there, and flips between the two states with its
+/// contact vibration instead.
+#[test]
+fn a_sphere_pressed_into_the_substrate_is_dry_once_the_film_is_gone() {
+    let mut s = paper();
+    s.forces.dry.enabled = true;
+    let laws = scenes::laws(&s).unwrap();
+    let mut p = Particles::new();
+    p.push_sphere(Vec3::new(1e-6, 1e-6, R), R, &Material::silica(), 0).unwrap();
+    let dt = ns(0.005);
+    let mut sim = Scene::new(p, Domain::film(2e-6, 2e-6).unwrap())
+        .pair(laws.pair)
+        .radial(laws.radial)
+        .wall(laws.wall)
+        .interface(ConstantEvaporation::new(0.5e-9, 1.0).unwrap())
+        .integrator(Baoab::new(scenes::langevin(&s).unwrap().without_noise()))
+        .dt(dt)
+        .start_checks(false)
+        .build()
+        .unwrap();
+    // the film is gone after 0.5 ns = 100 steps
+    sim.run_steps(101).unwrap();
+    assert_eq!(sim.interface_state().height, 0.0);
+    let mut wet_steps = 0;
+    let mut min_bottom = f64::INFINITY;
+    for _ in 0..8000 {
+        sim.step().unwrap();
+        wet_steps += usize::from(sim.stats().dry != 1);
+        min_bottom = min_bottom.min(sim.particles().pos()[0].z - R);
+    }
+    let f = 4.0 * PI * GAMMA * R * THETA.cos() + A_DRY * R / (6.0 * D0 * D0);
+    let e_star = 73e9 / (2.0 * (1.0 - 0.17 * 0.17));
+    let delta = (3.0 * f / (4.0 * e_star * R.sqrt())).powf(2.0 / 3.0);
+    let overlap = R - sim.particles().pos()[0].z;
+    println!(
+        "steps wet after h = 0: {wet_steps}; lowest bottom {:.4} nm; overlap {:.5} nm (Hertz under {:.3} nN: {:.5} nm)",
+        min_bottom * 1e9,
+        overlap * 1e9,
+        f * 1e9,
+        delta * 1e9
+    );
+    assert!(min_bottom < 0.0, "the adhesion presses the sphere into the substrate");
+    assert_eq!(wet_steps, 0, "a sphere on the substrate is dry once the film is gone");
+    assert!((overlap / delta - 1.0).abs() < 1e-3, "settled at the Hertz overlap under bridge + dry vdW");
+}
+
+/// 100 spheres resting on the substrate, far apart, after the film is gone
+/// (the paper's laws with the dry ones on, BAOAB with noise, no rotational
+/// drag as in the paper presets). Each sphere has three kinds of mode:
+/// * rolling along x and y: no slip at the contact, so neither dashpot acts;
+///   the air drag on translation and its noise thermalise it at T. Its
+///   kinetic energy ½(m + I/r²)v² = ½kT gives ⟨m v_x²⟩ = kT/(1 + I/(m r²))
+///   = kT/1.4 for a uniform sphere (I = 2/5 m r²);
+/// * sliding along x and y and the normal vibration: damped by the contact
+///   dashpots (η ≈ 2e-9 kg/s) that have no noise partner, with only the air's
+///   noise √(2ξ_air kT) to drive them: a damped linear mode driven by noise of
+///   strength 2ξkT and damped by ξ + η has T ξ/(ξ + η) ≈ 0.001 T.
+///
+/// So ⟨m v_x²⟩ = ⟨m v_y²⟩ = kT/1.4 and ⟨m v_z²⟩ ≈ 0: the kinetic temperature
+/// of a dry sphere in contact is below the bath's by design (the Voigt
+/// dashpots dissipate without a fluctuating partner), not by a mismatch of
+/// the air drag and its noise.
+#[test]
+fn dry_spheres_on_the_substrate_roll_at_the_bath_temperature_and_do_not_vibrate() {
+    let s = paper();
+    let laws = scenes::laws(&s).unwrap();
+    let (n_side, pitch) = (10, 300e-9);
+    let mut p = Particles::new();
+    for k in 0..n_side * n_side {
+        let (x, y) = ((k % n_side) as f64 * pitch + 0.5 * pitch, (k / n_side) as f64 * pitch + 0.5 * pitch);
+        p.push_sphere(Vec3::new(x, y, R), R, &Material::silica(), 0).unwrap();
+    }
+    let side = n_side as f64 * pitch;
+    let dt = ns(0.02);
+    let mut sim = Scene::new(p, Domain::film(side, side).unwrap())
+        .pair(laws.pair)
+        .radial(laws.radial)
+        .wall(laws.wall)
+        .interface(ConstantEvaporation::new(0.5e-9, 1.0).unwrap())
+        .integrator(Baoab::new(scenes::langevin(&s).unwrap()))
+        .dt(dt)
+        .seed(7)
+        .start_checks(false)
+        .build()
+        .unwrap();
+    let (m, kt) = (mass(R), KB * T);
+    // rolling mode relaxation (m + I/r²)/ξ_air = 122 ns
+    let tau = 1.4 * m / xi_air(R);
+    let steps = (tau / dt).round() as u64;
+    sim.run_steps(3 * steps).unwrap();
+    let (mut lateral, mut normal, mut k_lat) = (0.0, 0.0, 0usize);
+    for _ in 0..20 {
+        sim.run_steps(steps).unwrap();
+        assert_eq!(sim.stats().dry, n_side * n_side);
+        assert_eq!(sim.stats().wall_contacts, n_side * n_side, "every sphere stays on the substrate");
+        for v in sim.particles().vel() {
+            lateral += m * (v.x * v.x + v.y * v.y) / kt;
+            normal += m * v.z * v.z / kt;
+            k_lat += 2;
+        }
+    }
+    let (lateral, normal) = (lateral / k_lat as f64, normal / (k_lat / 2) as f64);
+    // samples one rolling relaxation apart (v² correlation e^{−2} = 0.14):
+    // relative sd of the mean of K Gaussian v_x² ≈ √(2/K)·√(1 + 2·0.14/(1 − 0.14))
+    let tol = 4.0 * (2.0 / k_lat as f64).sqrt() * (1.0f64 + 2.0 * 0.135 / 0.865).sqrt();
+    println!(
+        "<m v_x^2>/kT = {lateral:.4} (closed form 1/1.4 = {:.4} +- {:.4}), <m v_z^2>/kT = {normal:.5}",
+        1.0 / 1.4,
+        tol / 1.4
+    );
+    assert!((lateral * 1.4 - 1.0).abs() < tol, "rolling thermalised at T by the air noise");
+    assert!(normal < 0.02, "the normal contact vibration is damped by the dashpot");
+}

@@ -45,7 +45,9 @@ pub struct Body {
     /// Species (material index).
     pub species: u16,
     /// Out of the liquid: the sphere's bottom is at or above the gas–liquid
-    /// interface, z − r ≥ h (set by the engine every step; `false`, wet,
+    /// interface, z − r ≥ h, the bottom taken at the substrate for a sphere
+    /// pressed into it: max(z − r, 0) ≥ h, so every sphere is dry at h = 0
+    /// (set by the engine every step; `false`, wet,
     /// without an interface). Laws that do not model the dry state ignore it.
     pub dry: bool,
 }

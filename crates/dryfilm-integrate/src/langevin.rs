@@ -20,7 +20,7 @@ pub struct Langevin {
     pub drag: bool,
     /// Rotational drag 8πμr³ and rotational noise on (off in the paper).
     pub rotational: bool,
-    /// The medium of dry spheres (out of the liquid, z − r ≥ h): with
+    /// The medium of dry spheres (out of the liquid, max(z − r, 0) ≥ h): with
     /// `Some(air)` a dry sphere feels air drag with the Cunningham slip
     /// correction ([`Air::stokes_drag`], [`Air::rotational_drag`]) and the
     /// matching noise (fluctuation–dissipation at the solvent's temperature);

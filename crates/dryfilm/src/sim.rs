@@ -5,7 +5,7 @@
 //!
 //! 1. **Sphere pass** (one parallel region): for each sphere, the
 //!    integrator's phase 1 with the forces of the current state, the wrap
-//!    into the box, the sphere's new wet/dry [`Tag`] (dry: z − r ≥ h) and,
+//!    into the box, the sphere's new wet/dry [`Tag`] ([`is_dry`]) and,
 //!    when it changed, its integrator coefficients (friction of the new
 //!    medium), its displacement since the last neighbour-list build, the
 //!    wall and body laws (which start the new force), and the instability
@@ -42,6 +42,24 @@ pub const SORT_EVERY_STEPS: u64 = 1000;
 /// Spheres per task of the parallel sphere pass.
 const SPHERES_PER_TASK: usize = 256;
 
+/// The wet/dry state of a sphere whose bottom z − r \[m\] is at that height
+/// above the substrate, under a film of thickness `h` \[m\]: dry when the
+/// bottom is at or above the interface. Over a substrate the bottom is
+/// taken at the substrate when the sphere is pressed into it (z − r < 0, a
+/// Hertz overlap): the liquid ends at the substrate, so at h = 0 (the film
+/// gone) every sphere is dry, and a sphere resting on the substrate does
+/// not flip between wet and dry with its contact vibration as the film
+/// vanishes.
+#[inline(always)]
+#[must_use]
+pub fn is_dry(bottom: f64, h: f64, substrate: bool) -> bool {
+    if substrate {
+        bottom.max(0.0) >= h
+    } else {
+        bottom >= h
+    }
+}
+
 /// History type of a force set's pair laws.
 pub type PairHistory<F> = <<F as ForceSet>::Pair as PairForce>::History;
 /// History type of a force set's wall laws.
@@ -58,7 +76,7 @@ pub struct StepStats {
     pub contacts: usize,
     /// Number of spheres touching the substrate.
     pub wall_contacts: usize,
-    /// Number of dry spheres (out of the liquid: z − r ≥ h).
+    /// Number of dry spheres (out of the liquid: [`is_dry`]).
     pub dry: usize,
     /// First sphere (by storage order) whose state is not finite or lies below the substrate.
     pub bad: Option<(u32, BadState)>,
@@ -278,7 +296,7 @@ impl<F: ForceSet, I: SphereIntegrator> PassInput<'_, F, I> {
                 c.pos[k] = self.domain.wrap(c.pos[k]);
             }
             let pos = c.pos[k];
-            let dry = pos.z - radius >= h;
+            let dry = is_dry(pos.z - radius, h, has_substrate);
             let tag = Tag::new(self.species[g], dry);
             if tag != c.tags[k] || self.all_coeff {
                 let f = self.integrator.langevin().friction(radius, dry);
@@ -568,7 +586,7 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
         let p = &self.particles;
         let l = *self.integrator.langevin();
         for k in 0..p.len() {
-            let dry = p.pos()[k].z - p.radius()[k] >= h;
+            let dry = is_dry(p.pos()[k].z - p.radius()[k], h, self.domain.has_substrate());
             self.tags[k] = Tag::new(p.species()[k], dry);
             let f = l.friction(p.radius()[k], dry);
             self.coeff[k] = self.integrator.coefficients(p.mass()[k], p.inertia()[k], f, self.dt);

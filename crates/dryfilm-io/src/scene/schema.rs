@@ -479,7 +479,8 @@ impl Default for BrownianSection {
 }
 
 /// `[forces.dry]`: the laws of spheres out of the liquid. A sphere is dry
-/// when its bottom is at or above the interface (z − r ≥ h), wet while it
+/// when its bottom is at or above the interface (z − r ≥ h; max(z − r, 0) ≥ h
+/// over a substrate, so all are dry once the film is gone), wet while it
 /// touches or is in the liquid; a pair is dry when one of its members is.
 /// The paper does not model this state; these laws are our choice
 /// (docs/physics.md, "Dry spheres"). With `enabled = false` a dry sphere

@@ -27,7 +27,7 @@ use crate::lanes::{Lanes, LANES};
 
 /// A small per-sphere word the engine hands to radial laws: the species in
 /// the low 16 bits and the wet/dry state in bit 16 (dry: the sphere's bottom
-/// is at or above the gas–liquid interface, z − r ≥ h).
+/// is at or above the gas–liquid interface, max(z − r, 0) ≥ h over a substrate; `dryfilm::sim::is_dry`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
 pub struct Tag(pub u32);
 

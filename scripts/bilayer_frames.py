@@ -33,10 +33,14 @@ layer 3 (and above) and for the unsupported spheres:
 
 numpy and scipy (cKDTree) required.
 """
+import os
 import re
 import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from frame_to_scene import frames as xyz_frames  # noqa: E402  (the one XYZ frame reader)
 from scipy.spatial import cKDTree
 
 KB = 1.380649e-23
@@ -48,27 +52,22 @@ DLVO_NM = 5.0
 
 def frames(path):
     """Yields (header dict, array of rows [x y z r id vx vy vz]) in nm and m/s."""
-    with open(path) as f:
-        while True:
-            line = f.readline()
-            if not line:
-                return
-            n = int(line)
-            header = f.readline()
-            meta = {k: float(v) for k, v in re.findall(r"\b(step|time|h|h_over_d|diameter)=([-0-9.eE+]+)", header)}
-            unit = re.search(r'length_unit="(\w+)"', header).group(1)
-            to_nm = {"A": 0.1, "nm": 1.0, "m": 1e9}[unit]
-            lat = [float(v) for v in re.search(r'Lattice="([^"]+)"', header).group(1).split()]
-            meta["lx"], meta["ly"] = lat[0] * to_nm, lat[4] * to_nm
-            meta["h"] *= to_nm
-            rows = np.array([[float(v) for v in f.readline().split()[1:]] for _ in range(n)])
-            # species pos(3) radius id velo(3)
-            out = np.empty((n, 8))
-            out[:, 0:4] = rows[:, 0:4] * to_nm
-            out[:, 4] = rows[:, 4]
-            out[:, 5:8] = rows[:, 5:8] * to_nm * 1e-9  # (length unit)/s -> m/s
-            order = np.argsort(out[:, 4])
-            yield meta, out[order]
+    for header, text_rows in xyz_frames(path):
+        meta = {k: float(v) for k, v in re.findall(r"\b(step|time|h|h_over_d|diameter)=([-0-9.eE+]+)", header)}
+        unit = re.search(r'length_unit="(\w+)"', header).group(1)
+        to_nm = {"A": 0.1, "nm": 1.0, "m": 1e9}[unit]
+        lat = [float(v) for v in re.search(r'Lattice="([^"]+)"', header).group(1).split()]
+        meta["lx"], meta["ly"] = lat[0] * to_nm, lat[4] * to_nm
+        meta["h"] *= to_nm
+        rows = np.array([[float(v) for v in r[1:]] for r in text_rows])
+        n = len(text_rows)
+        # species pos(3) radius id velo(3)
+        out = np.empty((n, 8))
+        out[:, 0:4] = rows[:, 0:4] * to_nm
+        out[:, 4] = rows[:, 4]
+        out[:, 5:8] = rows[:, 5:8] * to_nm * 1e-9  # (length unit)/s -> m/s
+        order = np.argsort(out[:, 4])
+        yield meta, out[order]
 
 
 def tree(p, lx, ly):

@@ -261,12 +261,15 @@ struct Scratch {
 /// spheres still give dozens of blocks to balance.
 const SEARCH_BLOCK: usize = 16;
 
-/// Scratch and output of one block of the fresh search.
+/// Output of one block of the fresh search. The candidate pool and the
+/// covered arcs are scratch of the task that searches the block, not of
+/// the block: they hold one sphere's search at a time, and a film of 10⁶
+/// spheres has 6·10⁴ blocks (per-block pools cost ≈ 200 B per sphere).
 #[derive(Debug, Clone, Default)]
 struct Block {
-    pool: Vec<Cand>,
-    arcs: Vec<(f64, f64)>,
-    /// The visibilities found, in (i, distance, id) order.
+    /// The visibilities found, in (i, distance, id) order. The visibility
+    /// list is built from these directly ([`reuse::VisCache::build`]), with
+    /// no second copy.
     found: Vec<reuse::Directed>,
     stats: LateralStats,
 }
@@ -276,7 +279,9 @@ struct Block {
 ///
 /// Holds reusable scratch (per-sphere charges, candidate pool, covered
 /// arcs) and the visibility list: after the first evaluation of a system,
-/// evaluations do not allocate unless the system or the list grows.
+/// evaluations do not allocate unless the system or the list grows (a
+/// fresh search inside a rayon pool gives each of its tasks a candidate
+/// pool of its own: a few small allocations per fresh search).
 ///
 /// **Visibility-list reuse** (off by default; recommended δ_β =
 /// [`RECOMMENDED_REBUILD_THRESHOLD`] r): β is frozen between fresh
@@ -857,7 +862,7 @@ impl Force for LateralCapillary {
         let max_r = self.effective_max_radius(sys.domain.lx(), sys.domain.ly());
         let symmetric = self.screening == Screening::Symmetric;
         let radius = sys.particles.radius();
-        let Scratch { charge, protr, active, blocks, grid, .. } = &mut self.scratch;
+        let Scratch { charge, protr, pool, arcs, active, blocks, grid } = &mut self.scratch;
         active.clear();
         active.extend((0..n as u32).filter(|&i| protr[i as usize]));
         let nblocks = active.len().div_ceil(SEARCH_BLOCK);
@@ -869,8 +874,9 @@ impl Force for LateralCapillary {
         grid.rebuild(sys.particles.pos(), active, sys.domain, w);
         let q = &grid.query(sys.particles.pos(), sys.domain);
         let ctx = Ctx { protr, radius, ids: sys.particles.ids(), max_r, w: q.ring_width() };
-        let run_block = |(b, idx): (&mut Block, &[u32])| {
-            let Block { pool, arcs, found, stats } = b;
+        type TaskScratch = (Vec<Cand>, Vec<(f64, f64)>);
+        let run_block = |(pool, arcs): &mut TaskScratch, (b, idx): (&mut Block, &[u32])| {
+            let Block { found, stats } = b;
             found.clear();
             *stats = LateralStats::default();
             for &i in idx {
@@ -882,13 +888,13 @@ impl Force for LateralCapillary {
         };
         let blocks = &mut blocks[..nblocks];
         if rayon::current_thread_index().is_some() && nblocks > 1 {
-            blocks.par_iter_mut().zip(active.par_chunks(SEARCH_BLOCK)).for_each(run_block);
+            blocks.par_iter_mut().zip(active.par_chunks(SEARCH_BLOCK)).for_each_init(TaskScratch::default, run_block);
         } else {
-            blocks.iter_mut().zip(active.chunks(SEARCH_BLOCK)).for_each(run_block);
+            let mut task = (std::mem::take(pool), std::mem::take(arcs));
+            blocks.iter_mut().zip(active.chunks(SEARCH_BLOCK)).for_each(|x| run_block(&mut task, x));
+            (*pool, *arcs) = task;
         }
         let record = reuse && n <= u32::MAX as usize;
-        let directed = &mut self.cache.directed;
-        directed.clear();
         let mut stats = LateralStats { protruding, rebuilt: true, ..LateralStats::default() };
         for b in blocks.iter() {
             stats.visible_pairs += b.stats.visible_pairs;
@@ -912,12 +918,11 @@ impl Force for LateralCapillary {
                     }
                 }
             }
-            if record {
-                directed.extend_from_slice(&b.found);
-            }
         }
         if record {
-            self.cache.build(sys, &self.scratch.protr, symmetric, self.rebuild_threshold);
+            let Scratch { protr, active, blocks, .. } = &self.scratch;
+            let found = reuse::Found { active, block: SEARCH_BLOCK, blocks: &blocks[..nblocks] };
+            self.cache.build(sys, protr, &found, symmetric, self.rebuild_threshold);
             stats.list_age = self.cache.age;
             stats.screened_pairs = self.cache.links.len();
         } else {

@@ -366,3 +366,57 @@ fn needs_query_announces_the_searches() {
     let (low, _) = random_layer(20, 30.0 * R, R, R, 0.0, 9);
     assert!(!ask(&mut reusing(), &low) && !ask(&mut exact(), &low));
 }
+
+/// The list a fresh search leaves holds every visible pair once, i < j,
+/// with the one-sided β of both sides as the single-sphere search
+/// (`visible_from`, its own path) finds them: β_ij and β_ji, 0 for a side
+/// that does not see the other (one-sided screening), and their mean for
+/// both sides (symmetric screening); the separation is x_j − x_i.
+#[test]
+fn the_list_holds_both_one_sided_ratios_of_every_visible_pair() {
+    // layers of one and of several search blocks (16 protruding spheres per
+    // block), 80 % protruding: pairs seen from both sides and from one only
+    let mut one_sided_total = 0;
+    for (n, side, seed) in [(12, 0.5e-6, 4), (150, 1.0e-6, 7), (300, 1.2e-6, 11)] {
+        let (p, d) = random_layer(n, side, R, R, 0.8, seed);
+        let e = env(R);
+        let sys = SystemView { particles: &p, domain: &d, env: &e };
+        let q = BruteForceQuery { particles: &p, domain: &d, ring_width: 2.0 * R };
+        let mut single = exact();
+        let mut seen = std::collections::HashMap::new();
+        let mut out = Vec::new();
+        for i in 0..p.len() {
+            single.visible_from(&sys, &q, i, &mut out).unwrap();
+            for v in &out {
+                seen.insert((i, v.index), (v.beta, v.separation));
+            }
+        }
+        let one_sided = seen.keys().filter(|(i, j)| !seen.contains_key(&(*j, *i))).count();
+        assert!(!seen.is_empty());
+        for screening in [Screening::OneSided, Screening::Symmetric] {
+            let mut law = reusing().with_screening(screening);
+            eval(&mut law, &p, &d, R);
+            let pairs: Vec<_> = law.screened_pairs().collect();
+            let mut listed = std::collections::HashSet::new();
+            for s in &pairs {
+                assert!(s.i < s.j && listed.insert((s.i, s.j)), "{n}: pair ({}, {}) twice or unordered", s.i, s.j);
+                let b_ij = seen.get(&(s.i, s.j)).map_or(0.0, |x| x.0);
+                let b_ji = seen.get(&(s.j, s.i)).map_or(0.0, |x| x.0);
+                let want = match screening {
+                    Screening::OneSided => (b_ij, b_ji),
+                    Screening::Symmetric => (0.5 * (b_ij + b_ji), 0.5 * (b_ij + b_ji)),
+                };
+                assert_eq!((s.beta_i, s.beta_j), want, "{n} {screening:?}: pair ({}, {})", s.i, s.j);
+                let sep = seen.get(&(s.i, s.j)).map_or_else(|| -seen[&(s.j, s.i)].1, |x| x.1);
+                assert_eq!((s.separation.x, s.separation.y), (sep.x, sep.y), "{n}: separation ({}, {})", s.i, s.j);
+            }
+            // every visible pair is listed
+            for (i, j) in seen.keys() {
+                assert!(listed.contains(&((*i).min(*j), (*i).max(*j))), "{n}: ({i}, {j}) not listed");
+            }
+            assert_eq!(pairs.len(), (seen.len() + one_sided) / 2, "{n}: each unordered pair once");
+        }
+        one_sided_total += one_sided;
+    }
+    assert!(one_sided_total > 0, "some pairs are seen from one side only");
+}

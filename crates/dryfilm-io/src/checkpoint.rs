@@ -34,9 +34,10 @@
 //! checkpoint or the new one, never a half-written file, and no temporary
 //! file is left behind on success or on error.
 
-use crate::fsutil::{io_err, write_atomic};
+use crate::fsutil::{io_err, write_atomic_with};
 pub use dryfilm_core::checkpoint::{Checkpoint, InterfaceRecord};
 use dryfilm_core::{Error, History, Result};
+use std::io::{BufWriter, Seek, SeekFrom, Write};
 use std::path::Path;
 
 /// The first 8 bytes of every checkpoint file.
@@ -66,14 +67,15 @@ pub trait CheckpointFile: Sized {
 impl<H: History, W: History> CheckpointFile for Checkpoint<H, W> {
     fn to_bytes(&self) -> Result<Vec<u8>> {
         let types = (std::any::type_name::<H>(), std::any::type_name::<W>());
-        let payload = postcard::to_stdvec(&(types, self)).map_err(|e| Error::failed("encoding the checkpoint", e))?;
-        let mut out = Vec::with_capacity(HEADER_LEN + payload.len());
-        out.extend_from_slice(&CHECKPOINT_MAGIC);
-        out.extend_from_slice(&CHECKPOINT_VERSION.to_le_bytes());
-        out.extend_from_slice(&0u32.to_le_bytes());
-        out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-        out.extend_from_slice(&crc32(&payload).to_le_bytes());
-        out.extend_from_slice(&payload);
+        // the payload is encoded behind the header in the one buffer, and the
+        // header's length and checksum filled in after: no second copy of
+        // the payload (≈ 450–950 B per sphere)
+        let out = header(0, 0).to_vec();
+        let mut out =
+            postcard::to_extend(&(types, self), out).map_err(|e| Error::failed("encoding the checkpoint", e))?;
+        let len = (out.len() - HEADER_LEN) as u64;
+        let crc = crc32(&out[HEADER_LEN..]);
+        out[..HEADER_LEN].copy_from_slice(&header(len, crc));
         Ok(out)
     }
 
@@ -141,10 +143,25 @@ impl<H: History, W: History> CheckpointFile for Checkpoint<H, W> {
         Ok(ckpt)
     }
 
+    /// Streams the encoding into the temporary file (the bytes of
+    /// [`to_bytes`](CheckpointFile::to_bytes), never all in memory: a
+    /// checkpoint of 10⁶ spheres is 0.45–0.95 GB), the header's length and
+    /// checksum written last.
     fn write_atomic(&self, path: impl AsRef<Path>) -> Result<()> {
         let path = path.as_ref();
         self.validate().map_err(|e| e.context(format!("checkpoint {}", path.display())))?;
-        write_atomic(path, &self.to_bytes()?)
+        let types = (std::any::type_name::<H>(), std::any::type_name::<W>());
+        write_atomic_with(path, |f| {
+            f.write_all(&header(0, 0))?;
+            let mut w = Summing { inner: BufWriter::with_capacity(1 << 20, &mut *f), crc: Crc32::new(), len: 0 };
+            postcard::to_io(&(types, self), &mut w)
+                .map_err(|e| std::io::Error::other(format!("encoding the checkpoint: {e}")))?;
+            w.inner.flush()?;
+            let (len, crc) = (w.len, w.crc.finish());
+            drop(w);
+            f.seek(SeekFrom::Start(0))?;
+            f.write_all(&header(len, crc))
+        })
     }
 
     fn read(path: impl AsRef<Path>) -> Result<Self> {
@@ -154,29 +171,76 @@ impl<H: History, W: History> CheckpointFile for Checkpoint<H, W> {
     }
 }
 
+/// The file header: magic, version, flags (0), payload length, CRC-32 of the payload.
+fn header(len: u64, crc: u32) -> [u8; HEADER_LEN] {
+    let mut h = [0u8; HEADER_LEN];
+    h[..8].copy_from_slice(&CHECKPOINT_MAGIC);
+    h[8..12].copy_from_slice(&CHECKPOINT_VERSION.to_le_bytes());
+    h[16..24].copy_from_slice(&len.to_le_bytes());
+    h[24..28].copy_from_slice(&crc.to_le_bytes());
+    h
+}
+
+/// A writer that passes bytes on and keeps their count and CRC-32.
+struct Summing<Wr: Write> {
+    inner: Wr,
+    crc: Crc32,
+    len: u64,
+}
+
+impl<Wr: Write> Write for Summing<Wr> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let k = self.inner.write(buf)?;
+        self.crc.update(&buf[..k]);
+        self.len += k as u64;
+        Ok(k)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
+}
+
+const CRC_TABLE: [u32; 256] = {
+    let mut t = [0u32; 256];
+    let mut i = 0;
+    while i < 256 {
+        let mut c = i as u32;
+        let mut k = 0;
+        while k < 8 {
+            c = if c & 1 != 0 { 0xEDB8_8320 ^ (c >> 1) } else { c >> 1 };
+            k += 1;
+        }
+        t[i] = c;
+        i += 1;
+    }
+    t
+};
+
+/// Running CRC-32 ([`crc32`] of everything passed to `update`).
+struct Crc32(u32);
+
+impl Crc32 {
+    fn new() -> Self {
+        Self(0xFFFF_FFFF)
+    }
+    fn update(&mut self, data: &[u8]) {
+        let mut c = self.0;
+        for &b in data {
+            c = CRC_TABLE[((c ^ b as u32) & 0xFF) as usize] ^ (c >> 8);
+        }
+        self.0 = c;
+    }
+    fn finish(&self) -> u32 {
+        self.0 ^ 0xFFFF_FFFF
+    }
+}
+
 /// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320) of `data`.
 #[must_use]
 pub fn crc32(data: &[u8]) -> u32 {
-    const TABLE: [u32; 256] = {
-        let mut t = [0u32; 256];
-        let mut i = 0;
-        while i < 256 {
-            let mut c = i as u32;
-            let mut k = 0;
-            while k < 8 {
-                c = if c & 1 != 0 { 0xEDB8_8320 ^ (c >> 1) } else { c >> 1 };
-                k += 1;
-            }
-            t[i] = c;
-            i += 1;
-        }
-        t
-    };
-    let mut c = 0xFFFF_FFFFu32;
-    for &b in data {
-        c = TABLE[((c ^ b as u32) & 0xFF) as usize] ^ (c >> 8);
-    }
-    c ^ 0xFFFF_FFFF
+    let mut c = Crc32::new();
+    c.update(data);
+    c.finish()
 }
 
 #[cfg(test)]

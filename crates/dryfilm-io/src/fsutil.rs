@@ -40,12 +40,17 @@ fn temp_path(path: &Path) -> PathBuf {
 /// one, never a half-written file; on error the temporary file is removed
 /// and `path` is untouched. The parent folder is created when missing.
 pub fn write_atomic(path: impl AsRef<Path>, bytes: &[u8]) -> Result<()> {
-    let path = path.as_ref();
+    write_atomic_with(path.as_ref(), |f| f.write_all(bytes))
+}
+
+/// As [`write_atomic`], with the content written by `write` into the
+/// temporary file (for content streamed rather than held in memory).
+pub(crate) fn write_atomic_with(path: &Path, write: impl FnOnce(&mut File) -> std::io::Result<()>) -> Result<()> {
     ensure_parent(path)?;
     let tmp = temp_path(path);
     let result = (|| -> std::io::Result<()> {
         let mut f = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
-        f.write_all(bytes)?;
+        write(&mut f)?;
         f.flush()?;
         f.sync_all()?;
         drop(f);

@@ -74,6 +74,34 @@ fn round_trip_is_bit_for_bit() {
     assert!(e.contains("interface law differs"), "{e}");
 }
 
+/// The layout the module docs give, built here independently: magic,
+/// version, flags 0, payload length (u64), CRC-32 of the payload, then the
+/// postcard encoding of (the two history type names, the checkpoint); in
+/// memory (`to_bytes`) and streamed to a file (`write_atomic`).
+#[test]
+fn the_file_is_the_documented_header_and_the_postcard_payload() {
+    for n in [0, 1, 300] {
+        let c = sample(n);
+        let bytes = c.to_bytes().unwrap();
+        let types = (std::any::type_name::<H>(), std::any::type_name::<W>());
+        let payload = postcard::to_stdvec(&(types, &c)).unwrap();
+        let mut want = Vec::new();
+        want.extend_from_slice(&CHECKPOINT_MAGIC);
+        want.extend_from_slice(&CHECKPOINT_VERSION.to_le_bytes());
+        want.extend_from_slice(&0u32.to_le_bytes());
+        want.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        want.extend_from_slice(&dryfilm_io::checkpoint::crc32(&payload).to_le_bytes());
+        want.extend_from_slice(&payload);
+        assert_eq!(want.len(), HEADER_LEN + payload.len());
+        assert!(bytes == want, "{n} spheres: the bytes differ from the documented layout");
+        // the streamed file holds the same bytes
+        let dir = temp_dir("ckpt-layout");
+        let path = dir.join("state.ckpt");
+        c.write_atomic(&path).unwrap();
+        assert!(std::fs::read(&path).unwrap() == want, "{n} spheres: the written file differs");
+    }
+}
+
 #[test]
 fn empty_state_round_trips() {
     let c: Checkpoint<(), ()> =

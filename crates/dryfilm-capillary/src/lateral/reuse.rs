@@ -18,6 +18,26 @@ pub(super) struct Directed {
     pub dy: f64,
 }
 
+/// The directed visibilities of one fresh search, where the search left
+/// them: `blocks[k].found` holds those seen from the protruding spheres
+/// `active[k·block .. (k+1)·block]` (ascending storage indices), in
+/// (i, distance, id) order.
+pub(super) struct Found<'a> {
+    pub active: &'a [u32],
+    pub block: usize,
+    pub blocks: &'a [super::Block],
+}
+
+impl Found<'_> {
+    /// The one-sided β of `i` seeing `j`, if the search found it.
+    fn beta(&self, i: u32, j: u32) -> Option<f64> {
+        let k = self.active.binary_search(&i).ok()? / self.block;
+        let found = &self.blocks.get(k)?.found;
+        let lo = found.partition_point(|e| e.i < i);
+        found[lo..].iter().take_while(|e| e.i == i).find(|e| e.j == j).map(|e| e.beta)
+    }
+}
+
 /// One cached pair a–b: F_a += 2πγ Q_a Q_b g(L̂)/L̂ β_a d, F_b −= … β_b d,
 /// with d = (dx, dy) + u_b − u_a the separation at the last build plus the
 /// horizontal displacements since then.
@@ -52,8 +72,6 @@ pub(super) struct VisCache {
     disp: Vec<[f64; 2]>,
     /// Squared rebuild threshold (δ_β r_min)² \[m²\].
     threshold2: f64,
-    /// Directed visibilities of the fresh search being recorded (scratch).
-    pub directed: Vec<Directed>,
     pub links: Vec<Link>,
 }
 
@@ -126,15 +144,21 @@ impl VisCache {
         true
     }
 
-    /// Turns the recorded directed visibilities into the pair list and
-    /// stores the reference state. `delta` is δ_β/r \[-\] (> 0); the
-    /// threshold is δ_β times the smallest protruding radius.
-    pub fn build(&mut self, sys: &SystemView<'_>, protr: &[bool], symmetric: bool, delta: f64) {
+    /// Turns the directed visibilities of a fresh search (`found`) into the
+    /// pair list and stores the reference state. `delta` is δ_β/r \[-\]
+    /// (> 0); the threshold is δ_β times the smallest protruding radius.
+    ///
+    /// Each pair a < b becomes one link, in (a, b) order, with β_ab and β_ba
+    /// (0 for a direction the search did not find) and the separation seen
+    /// from a. The records are read where the search left them (the
+    /// reverse of each found by binary search), not copied and sorted: a
+    /// copy is 32 B per directed visible pair, ≈ 470 B per sphere of peak
+    /// RSS in a protruding monolayer (measured, `examples/scaling.rs`).
+    pub fn build(&mut self, sys: &SystemView<'_>, protr: &[bool], found: &Found<'_>, symmetric: bool, delta: f64) {
         let p = sys.particles;
         let n = p.len();
         if n > u32::MAX as usize {
             self.clear();
-            self.directed.clear();
             return;
         }
         let radius = p.radius();
@@ -153,30 +177,16 @@ impl VisCache {
         let r_min = radius.iter().zip(protr).filter(|(_, &on)| on).map(|(&r, _)| r).fold(f64::INFINITY, f64::min);
         let t = delta * r_min;
         self.threshold2 = t * t;
-        // group the two directions of a pair: key (a, b, seen from b), a < b
-        let key = |e: &Directed| (e.i.min(e.j), e.i.max(e.j), e.i > e.j);
-        self.directed.sort_unstable_by_key(key);
         self.links.clear();
-        let d = &self.directed;
-        let mut k = 0;
-        while k < d.len() {
-            let e = d[k];
-            let (a, b, from_b) = key(&e);
-            let (mut b_ab, mut b_ba) = (0.0, 0.0);
-            let (dx, dy) = if from_b { (-e.dx, -e.dy) } else { (e.dx, e.dy) };
-            if from_b {
-                b_ba = e.beta;
+        for e in found.blocks.iter().flat_map(|b| &b.found) {
+            // (a, b, β_ab, β_ba, separation x_b − x_a), a < b
+            let (a, b, b_ab, b_ba, dx, dy) = if e.i < e.j {
+                (e.i, e.j, e.beta, found.beta(e.j, e.i).unwrap_or(0.0), e.dx, e.dy)
+            } else if found.beta(e.j, e.i).is_none() {
+                (e.j, e.i, 0.0, e.beta, -e.dx, -e.dy)
             } else {
-                b_ab = e.beta;
-            }
-            k += 1;
-            if k < d.len() {
-                let (a2, b2, from_b2) = key(&d[k]);
-                if (a2, b2) == (a, b) && from_b2 {
-                    b_ba = d[k].beta;
-                    k += 1;
-                }
-            }
+                continue; // listed with the record seen from e.j
+            };
             let (beta_a, beta_b) = if symmetric {
                 let m = 0.5 * (b_ab + b_ba);
                 (m, m)
@@ -186,7 +196,8 @@ impl VisCache {
             let lc = radius[a as usize] + radius[b as usize];
             self.links.push(Link { a, b, beta_a, beta_b, dx, dy, lc });
         }
-        self.directed.clear();
+        // (a, b) is unique: the order is that of a sort of the records by (a, b, seen from b)
+        self.links.sort_unstable_by_key(|l| (l.a, l.b));
         self.valid = true;
         self.age = 1;
     }

@@ -90,8 +90,9 @@ mod rings;
 use crate::bessel::k0_k1;
 use crate::geometry::{nan_height, protrudes, CapillaryParams};
 use dryfilm_core::error::check_positive;
-use dryfilm_core::{Error, Force, NeighbourQuery, PairForce, PairGeom, PairOut, Result, SystemView, Vec3};
+use dryfilm_core::{Error, Force, ForceState, NeighbourQuery, PairForce, PairGeom, PairOut, Result, SystemView, Vec3};
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Relative tolerance under which two horizontal distances count as equal \[-\].
@@ -173,7 +174,7 @@ pub enum Screening {
 /// `closed_horizons`) describe the fresh search that built the visibility
 /// list in use: on an evaluation that reuses the list they are those of
 /// the last search.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct LateralStats {
     /// Protruding spheres.
     pub protruding: usize,
@@ -788,9 +789,89 @@ fn search<Q: NeighbourQuery, F: FnMut(&Cand, f64)>(
     }
 }
 
+/// Name of [`LateralCapillary`]'s saved state ([`Force::save_state`]).
+const STATE_LAW: &str = "dryfilm-capillary::LateralCapillary";
+/// Layout version of that state.
+const STATE_VERSION: u32 = 1;
+
+/// What [`LateralCapillary`] saves ([`Force::save_state`]), borrowed.
+#[derive(Serialize)]
+struct SavedRef<'a> {
+    settings: String,
+    cache: &'a reuse::VisCache,
+    stats: LateralStats,
+    evaluations: u64,
+    rebuilds: u64,
+}
+
+/// The same, read back.
+#[derive(Deserialize)]
+struct Saved {
+    /// The settings that built the list ([`LateralCapillary::settings_key`]).
+    settings: String,
+    cache: reuse::VisCache,
+    stats: LateralStats,
+    evaluations: u64,
+    rebuilds: u64,
+}
+
+impl LateralCapillary {
+    /// Every setting the visibility list depends on, as text (f64 in Rust's
+    /// shortest round-trip form): a saved list is taken over only by a law
+    /// with the same settings.
+    fn settings_key(&self) -> String {
+        format!(
+            "{:?}",
+            (self.params, self.law, self.screening, self.max_radius, self.rebuild_threshold, self.max_list_age)
+        )
+    }
+}
+
 impl Force for LateralCapillary {
     fn invalidate(&mut self) {
         self.cache.clear();
+    }
+    /// The visibility list with everything its reuse decision reads (the
+    /// reference positions, ids, radii and protrusion set of the search
+    /// that built it, its age, the links in order), the settings that
+    /// built it, and the counters ([`stats`](LateralCapillary::stats),
+    /// [`evaluations`](LateralCapillary::evaluations),
+    /// [`rebuilds`](LateralCapillary::rebuilds)).
+    fn save_state(&self) -> ForceState {
+        let saved = SavedRef {
+            settings: self.settings_key(),
+            cache: &self.cache,
+            stats: self.stats,
+            evaluations: self.evaluations,
+            rebuilds: self.rebuilds,
+        };
+        ForceState::encode(STATE_LAW, STATE_VERSION, &saved)
+    }
+    /// Takes over a saved visibility list and the counters. An empty state
+    /// drops the list (a fresh search at the next evaluation), and so does
+    /// a list saved by a law with other settings (parameters, law,
+    /// screening, search radius, δ_β, maximum age): it would not be the one
+    /// this law builds. Errors on another law's state, another layout
+    /// version, or an inconsistent list ([`Error::Malformed`]); the law is
+    /// unchanged then.
+    fn load_state(&mut self, state: &ForceState) -> Result<()> {
+        let Some(saved) = state.decode::<Saved>(STATE_LAW, STATE_VERSION)? else {
+            self.cache.clear();
+            self.announced = None;
+            return Ok(());
+        };
+        saved.cache.check_consistent().map_err(|e| {
+            Error::malformed("checkpoint", format!("the visibility list of the lateral capillary force: {e}"))
+        })?;
+        self.cache = saved.cache;
+        if saved.settings != self.settings_key() {
+            self.cache.clear();
+        }
+        self.stats = saved.stats;
+        self.evaluations = saved.evaluations;
+        self.rebuilds = saved.rebuilds;
+        self.announced = None;
+        Ok(())
     }
     /// False when the next evaluation will not search: fewer than two
     /// spheres protrude, or the visibility list will be reused (the checks

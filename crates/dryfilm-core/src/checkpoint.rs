@@ -3,6 +3,16 @@
 //! `restore` takes. It derives serde's traits, so any serde format can carry
 //! it; dryfilm-io's `CheckpointFile` writes and reads it as a versioned,
 //! checksummed binary file (postcard), atomically.
+//!
+//! A checkpoint is **lossless**: besides the particles and the histories it
+//! keeps what the dynamics depend on that is not a function of the current
+//! state alone, namely the positions at the last neighbour-list build
+//! ([`Checkpoint::list_reference`]: the restored engine rebuilds its lists
+//! from them, so the radial fast path sums the same lanes) and the state of
+//! the many-body laws ([`Checkpoint::many_state`], a [`ForceState`]: the
+//! lateral capillary force's visibility list). A run of N steps and a run
+//! checkpointed at step k, restored and continued for N − k steps are then
+//! the same, bit for bit.
 
 use crate::{Domain, Error, History, InterfaceLaw, ParticleId, Particles, Result, Vec3};
 use serde::de::DeserializeOwned;
@@ -28,6 +38,120 @@ impl InterfaceRecord {
     /// Records the state of `law` at time `t` \[s\].
     pub fn from_law(law: &dyn InterfaceLaw, t: f64, description: impl Into<String>) -> Self {
         Self { time: t, height: law.height(t), velocity: law.velocity(t), law: description.into() }
+    }
+}
+
+/// The saved state of a many-body law ([`crate::Force::save_state`]):
+/// caches that the law's future forces depend on (the lateral capillary
+/// force's visibility list, its reference positions and age), as serde
+/// data. Empty for laws without such state.
+///
+/// A composite law (a tuple) keeps its members' parts side by side, each
+/// with the member indices that lead to it in [`StatePart::path`] (a
+/// flat list, so that decoding a file never recurses).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct ForceState {
+    /// One part per law that keeps state.
+    pub parts: Vec<StatePart>,
+}
+
+/// One law's saved state within a [`ForceState`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StatePart {
+    /// Member indices from the outermost composite down to the law (empty
+    /// for a law that is the whole slot).
+    pub path: Vec<u32>,
+    /// Who wrote it (e.g. `dryfilm-capillary::LateralCapillary`): a law
+    /// refuses a part written by another.
+    pub law: String,
+    /// Layout version of `data`, chosen by the law.
+    pub version: u32,
+    /// The law's state, in the [postcard](https://docs.rs/postcard) encoding
+    /// (f64 as their IEEE-754 bits: lossless).
+    pub data: Vec<u8>,
+}
+
+impl ForceState {
+    /// No state.
+    #[must_use]
+    pub fn empty() -> Self {
+        Self::default()
+    }
+
+    /// Whether no law keeps state here.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.parts.is_empty()
+    }
+
+    /// The state of one law named `law` (layout `version`), `value` encoded.
+    ///
+    /// `T`'s `Serialize` must not fail (derived implementations for plain
+    /// data never do); if it does, the part holds no data and
+    /// [`decode`](Self::decode) reports it as malformed on restore.
+    #[must_use]
+    pub fn encode<T: Serialize>(law: &str, version: u32, value: &T) -> Self {
+        let data = postcard::to_stdvec(value).unwrap_or_default();
+        Self { parts: vec![StatePart { path: Vec::new(), law: law.to_string(), version, data }] }
+    }
+
+    /// The value stored by [`encode`](Self::encode) for `law` at layout
+    /// `version`: `Ok(None)` when empty; [`Error::Mismatch`] when the state
+    /// is another law's or of another version (naming both);
+    /// [`Error::Malformed`] when it has several parts or does not decode.
+    pub fn decode<T: DeserializeOwned>(&self, law: &str, version: u32) -> Result<Option<T>> {
+        let part = match self.parts.as_slice() {
+            [] => return Ok(None),
+            [p] if p.path.is_empty() => p,
+            _ => {
+                return Err(Error::malformed(
+                    "checkpoint",
+                    format!(
+                        "the many-body state for `{law}` has {} parts or a member path; expected one",
+                        self.parts.len()
+                    ),
+                ))
+            }
+        };
+        if part.law != law || part.version != version {
+            return Err(Error::Mismatch {
+                what: "many-body force state",
+                expected: format!("`{law}` version {version} (this scene's law)"),
+                found: format!("`{}` version {}", part.law, part.version),
+            });
+        }
+        let (v, rest): (T, &[u8]) = postcard::take_from_bytes(&part.data).map_err(|e| {
+            Error::malformed("checkpoint", format!("the many-body state of `{law}` does not decode: {e}"))
+        })?;
+        if !rest.is_empty() {
+            return Err(Error::malformed(
+                "checkpoint",
+                format!("the many-body state of `{law}` has {} undecoded bytes", rest.len()),
+            ));
+        }
+        Ok(Some(v))
+    }
+
+    /// The parts of composite member `index`, with that index taken off
+    /// their paths (for a tuple's [`crate::Force::load_state`]).
+    #[must_use]
+    pub fn member(&self, index: u32) -> Self {
+        let parts = self
+            .parts
+            .iter()
+            .filter(|p| p.path.first() == Some(&index))
+            .map(|p| StatePart { path: p.path[1..].to_vec(), ..p.clone() })
+            .collect();
+        Self { parts }
+    }
+
+    /// Adds `member`'s parts as those of composite member `index` (for a
+    /// tuple's [`crate::Force::save_state`]).
+    pub fn push_member(&mut self, index: u32, member: Self) {
+        for mut p in member.parts {
+            p.path.insert(0, index);
+            self.parts.push(p);
+        }
     }
 }
 
@@ -64,11 +188,20 @@ pub struct Checkpoint<H, W> {
     pub forces: Vec<Vec3>,
     /// Systematic torques at this state \[N m\], in storage order (empty: not stored).
     pub torques: Vec<Vec3>,
-    /// Opaque extra state by name (integrator memory, neighbour-list
-    /// reference positions, scene text…), for whoever needs more.
+    /// Opaque extra state by name (integrator memory, scene text…), for
+    /// whoever needs more.
     pub extra: BTreeMap<String, Vec<u8>>,
     /// Who wrote it (`dryfilm <version>` by default).
     pub created_by: String,
+    /// Positions at the last neighbour-list build \[m\], in storage order
+    /// (empty: the lists are rebuilt from the current positions at the
+    /// next step, as after a storage sort; what a checkpoint of file
+    /// format 1 restores to).
+    pub list_reference: Vec<Vec3>,
+    /// The many-body laws' saved state ([`crate::Force::save_state`];
+    /// empty: they start afresh, e.g. the lateral capillary force with a
+    /// fresh visibility search).
+    pub many_state: ForceState,
 }
 
 impl<H: History, W: History> Checkpoint<H, W> {
@@ -95,6 +228,8 @@ impl<H: History, W: History> Checkpoint<H, W> {
             torques: Vec::new(),
             extra: BTreeMap::new(),
             created_by: concat!("dryfilm ", env!("CARGO_PKG_VERSION")).to_string(),
+            list_reference: Vec::new(),
+            many_state: ForceState::empty(),
         }
     }
 
@@ -102,8 +237,9 @@ impl<H: History, W: History> Checkpoint<H, W> {
     /// length, ids are unique and below the next id, radii, masses and
     /// inertias are positive and positions/velocities finite; one wall
     /// history per sphere; pair keys unique and naming existing ids; forces
-    /// and torques absent or one per sphere; time, dt, the reference
-    /// diameter and the interface record consistent.
+    /// and torques absent or one per sphere; the list reference absent or
+    /// one finite position per sphere; time, dt, the reference diameter and
+    /// the interface record consistent.
     pub fn validate(&self) -> Result<()> {
         let bad = |s: String| Err(Error::malformed("checkpoint", s));
         let p = &self.particles;
@@ -164,6 +300,18 @@ impl<H: History, W: History> Checkpoint<H, W> {
         for (name, v) in [("forces", &self.forces), ("torques", &self.torques)] {
             if !v.is_empty() && v.len() != n {
                 return bad(format!("{} {name} for {n} particles", v.len()));
+            }
+        }
+        if !self.list_reference.is_empty() {
+            if self.list_reference.len() != n {
+                return bad(format!("{} list reference positions for {n} particles", self.list_reference.len()));
+            }
+            if let Some(k) = self.list_reference.iter().position(|x| !x.is_finite()) {
+                return bad(format!(
+                    "list reference position {} of particle id {} is not finite",
+                    self.list_reference[k],
+                    p.ids()[k]
+                ));
             }
         }
         if !self.time.is_finite() {

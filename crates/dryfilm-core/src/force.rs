@@ -21,6 +21,7 @@
 //! the force on i (j receives its negative); energies are potential energies
 //! with F_i = −∂U/∂x_i.
 
+use crate::checkpoint::ForceState;
 use crate::domain::Domain;
 use crate::error::Result;
 use crate::interface::InterfaceState;
@@ -376,10 +377,30 @@ pub trait Force: Send + Sync {
         true
     }
     /// Drops cached state (e.g. neighbour or visibility lists) so that the
-    /// next evaluation starts afresh. The engine calls it when a checkpoint
-    /// is taken and when one is restored, so that a restarted run takes the
-    /// same decisions as the uninterrupted one. Default: nothing cached.
+    /// next evaluation starts afresh. The engine calls it when the laws are
+    /// changed through `Simulation::laws_mut`. Default: nothing cached.
     fn invalidate(&mut self) {}
+    /// The state the law's future forces depend on beyond its parameters
+    /// and the particles (a cached list, its reference positions, its age),
+    /// for a checkpoint: [`load_state`](Self::load_state) of the same law
+    /// must bring a copy built from the same parameters to exactly this
+    /// state, so that a restored run takes the same decisions as the
+    /// uninterrupted one. Default: no state (empty), at no cost.
+    fn save_state(&self) -> ForceState {
+        ForceState::empty()
+    }
+    /// Takes over a state written by [`save_state`](Self::save_state).
+    /// An empty state (a law that kept none, or a checkpoint written before
+    /// states were saved) drops the cached state ([`invalidate`](Self::invalidate)):
+    /// the next evaluation starts afresh. Errors ([`crate::Error::Mismatch`],
+    /// [`crate::Error::Malformed`]) when the state is another law's or
+    /// inconsistent; the law is unchanged then. Default (a law without
+    /// state): ignores `state` and invalidates.
+    fn load_state(&mut self, state: &ForceState) -> Result<()> {
+        let _ = state;
+        self.invalidate();
+        Ok(())
+    }
     /// Whether the next [`accumulate`](Self::accumulate) at state `sys`
     /// will query neighbours (default: true). A law that sometimes needs no
     /// query (e.g. one serving the step from a cached list) returns false
@@ -583,6 +604,16 @@ impl<M: Force> Force for Option<M> {
             m.invalidate();
         }
     }
+    fn save_state(&self) -> ForceState {
+        self.as_ref().map_or_else(ForceState::empty, M::save_state)
+    }
+    /// Switched off (`None`): a state is dropped (no law to take it).
+    fn load_state(&mut self, state: &ForceState) -> Result<()> {
+        match self {
+            Some(m) => m.load_state(state),
+            None => Ok(()),
+        }
+    }
 }
 
 fn sum_energies(parts: &[Option<f64>]) -> Option<f64> {
@@ -651,6 +682,17 @@ macro_rules! impl_tuples {
             }
             fn invalidate(&mut self) {
                 $( self.$idx.invalidate(); )+
+            }
+            fn save_state(&self) -> ForceState {
+                let mut s = ForceState::empty();
+                $( s.push_member($idx, self.$idx.save_state()); )+
+                s
+            }
+            /// Each member takes its parts, in order; on an error the members
+            /// before it have taken theirs (the engine then drops them all).
+            fn load_state(&mut self, state: &ForceState) -> Result<()> {
+                $( self.$idx.load_state(&state.member($idx))?; )+
+                Ok(())
             }
             fn active(&self) -> bool {
                 false $(|| self.$idx.active())+

@@ -1,7 +1,7 @@
 //! Checkpoint files: the whole state of a run ([`Checkpoint`], plain data
 //! from dryfilm-core) in a versioned binary file, through [`CheckpointFile`].
 //!
-//! # File layout (format version 1)
+//! # File layout (format version 2)
 //!
 //! | offset | size | content |
 //! |---:|---:|---|
@@ -11,6 +11,17 @@
 //! | 16 | 8 | payload length in bytes, u64 little endian |
 //! | 24 | 4 | CRC-32 (IEEE 802.3) of the payload, u32 little endian |
 //! | 28 | … | payload: [postcard](https://docs.rs/postcard) encoding of the type names of the two history types, then the [`Checkpoint`] |
+//!
+//! Version 2 (dryfilm 0.1 since the lossless restore) appended two fields
+//! to the checkpoint: `list_reference` (the positions at the last
+//! neighbour-list build) and `many_state` (the many-body laws' saved state,
+//! e.g. the lateral capillary force's visibility list). Files of version 1
+//! are still read: their checkpoint lacks both fields, which come back
+//! empty, so a run restored from one rebuilds its lists at the next step
+//! and starts the lateral force with a fresh visibility search (what every
+//! restore did before version 2: a valid continuation, but not the path
+//! the run that wrote it would have taken). Other versions are refused
+//! with an error naming the version.
 //!
 //! postcard writes `f64` as its 8 IEEE-754 bytes, so every number reads
 //! back bit for bit; integers are varints, so the file is compact (about
@@ -35,15 +46,60 @@
 //! file is left behind on success or on error.
 
 use crate::fsutil::{io_err, write_atomic_with};
-pub use dryfilm_core::checkpoint::{Checkpoint, InterfaceRecord};
-use dryfilm_core::{Error, History, Result};
+pub use dryfilm_core::checkpoint::{Checkpoint, ForceState, InterfaceRecord, StatePart};
+use dryfilm_core::{Domain, Error, History, Particles, Result, Vec3};
+use serde::de::DeserializeOwned;
+use serde::Deserialize;
+use std::collections::BTreeMap;
 use std::io::{BufWriter, Seek, SeekFrom, Write};
 use std::path::Path;
 
 /// The first 8 bytes of every checkpoint file.
 pub const CHECKPOINT_MAGIC: [u8; 8] = *b"DRYFCKPT";
-/// The format version this crate writes (and the only one it reads).
-pub const CHECKPOINT_VERSION: u32 = 1;
+/// The format version this crate writes.
+pub const CHECKPOINT_VERSION: u32 = 2;
+/// The oldest format version this crate reads (see the [module docs](self)).
+pub const CHECKPOINT_OLDEST_VERSION: u32 = 1;
+
+/// The checkpoint of format version 1: [`Checkpoint`]'s fields up to
+/// `created_by`, in order (postcard encodes a struct as its fields in
+/// order, so this reads a version-1 payload).
+#[derive(Deserialize)]
+#[serde(bound(deserialize = "H: DeserializeOwned, W: DeserializeOwned"))]
+struct CheckpointV1<H, W> {
+    particles: Particles,
+    pair_histories: Vec<(u64, H)>,
+    wall_histories: Vec<W>,
+    step: u64,
+    time: f64,
+    dt: f64,
+    seed: u64,
+    interface: InterfaceRecord,
+    integrator: String,
+    domain: Domain,
+    diameter: f64,
+    forces: Vec<Vec3>,
+    torques: Vec<Vec3>,
+    extra: BTreeMap<String, Vec<u8>>,
+    created_by: String,
+}
+
+impl<H: History, W: History> From<CheckpointV1<H, W>> for Checkpoint<H, W> {
+    /// No list reference and no many-body state (both empty).
+    fn from(v: CheckpointV1<H, W>) -> Self {
+        let mut c = Checkpoint::new(v.particles, v.domain, v.step, v.time, v.dt, v.seed);
+        c.pair_histories = v.pair_histories;
+        c.wall_histories = v.wall_histories;
+        c.interface = v.interface;
+        c.integrator = v.integrator;
+        c.diameter = v.diameter;
+        c.forces = v.forces;
+        c.torques = v.torques;
+        c.extra = v.extra;
+        c.created_by = v.created_by;
+        c
+    }
+}
 /// Size of the fixed header before the payload \[bytes\].
 pub const HEADER_LEN: usize = 28;
 
@@ -96,9 +152,10 @@ impl<H: History, W: History> CheckpointFile for Checkpoint<H, W> {
         }
         let u32_at = |k: usize| u32::from_le_bytes([bytes[k], bytes[k + 1], bytes[k + 2], bytes[k + 3]]);
         let version = u32_at(8);
-        if version != CHECKPOINT_VERSION {
+        if !(CHECKPOINT_OLDEST_VERSION..=CHECKPOINT_VERSION).contains(&version) {
             return Err(bad(format!(
-                "format version {version} is not supported (this build reads version {CHECKPOINT_VERSION}{})",
+                "format version {version} is not supported (this build reads versions \
+                 {CHECKPOINT_OLDEST_VERSION} to {CHECKPOINT_VERSION}{})",
                 if version > CHECKPOINT_VERSION { "; the file was written by a newer dryfilm" } else { "" }
             )));
         }
@@ -131,8 +188,14 @@ impl<H: History, W: History> CheckpointFile for Checkpoint<H, W> {
                  this simulation uses pair `{want_pair}` / wall `{want_wall}` (a different force set?)"
             )));
         }
-        let (ckpt, rest): (Self, &[u8]) =
-            postcard::take_from_bytes(rest).map_err(|e| bad(format!("cannot decode the payload: {e}")))?;
+        let undecodable =
+            |e: postcard::Error| bad(format!("cannot decode the payload (format version {version}): {e}"));
+        let (ckpt, rest): (Self, &[u8]) = if version == 1 {
+            let (v1, rest): (CheckpointV1<H, W>, &[u8]) = postcard::take_from_bytes(rest).map_err(undecodable)?;
+            (v1.into(), rest)
+        } else {
+            postcard::take_from_bytes(rest).map_err(undecodable)?
+        };
         if !rest.is_empty() {
             return Err(bad(format!("{} undecoded bytes at the end of the payload", rest.len())));
         }

@@ -48,7 +48,10 @@ pub mod scene;
 mod snapshot;
 pub mod xyz;
 
-pub use checkpoint::{Checkpoint, CheckpointFile, InterfaceRecord, CHECKPOINT_MAGIC, CHECKPOINT_VERSION};
+pub use checkpoint::{
+    Checkpoint, CheckpointFile, ForceState, InterfaceRecord, CHECKPOINT_MAGIC, CHECKPOINT_OLDEST_VERSION,
+    CHECKPOINT_VERSION,
+};
 pub use csv::{drying_columns, kinetic_temperature, read_csv, CsvWriter, DryingCsv, TimeSeries};
 pub use fsutil::write_atomic;
 pub use journal::{StepJournal, Truncation};

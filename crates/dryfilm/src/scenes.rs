@@ -375,10 +375,12 @@ pub fn build_with(scene: &SceneFile, particles: Particles) -> Result<FilmSim> {
 /// reloads its own periodic checkpoints this way, so `dryfilm resume`
 /// reproduces the original run exactly).
 ///
-/// With lateral visibility-list reuse
-/// (`forces.capillary.lateral_rebuild_threshold` > 0) the rebuilt
-/// simulation starts without a list; [`Simulation::checkpoint`] drops the
-/// list of the running simulation too, so both take the same decisions.
+/// The checkpoint is lossless ([`Simulation::restore`]): the continuation
+/// is also bit-identical to the run that wrote the checkpoint, had it not
+/// stopped there. The lateral force's visibility list (with
+/// `forces.capillary.lateral_rebuild_threshold` > 0) travels in the
+/// checkpoint's many-body state; a checkpoint of file format 1, which has
+/// none, restores with a fresh visibility search.
 pub fn restore(scene: &SceneFile, c: &FilmCheckpoint) -> Result<FilmSim> {
     let mut sim = build_with(scene, c.particles.clone())?;
     sim.restore(c)?;

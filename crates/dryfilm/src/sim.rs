@@ -488,16 +488,16 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
 
     /// The whole dynamic state: particles (storage order), pair and wall
     /// histories, step, time, dt, seed, the interface state, the integrator
-    /// name and the current forces. The laws, the interface law and the
-    /// integrator are code: a restart builds the same scene and calls
-    /// [`restore`](Self::restore).
+    /// name, the current forces, the positions at the last neighbour-list
+    /// build and the many-body laws' state ([`Force::save_state`]: the
+    /// lateral capillary force's visibility list). The laws, the interface
+    /// law and the integrator are code: a restart builds the same scene and
+    /// calls [`restore`](Self::restore).
     ///
-    /// Taking a checkpoint also drops the neighbour lists and the many-body
-    /// laws' cached lists ([`Force::invalidate`]), exactly as a restart does,
-    /// so the continued and the restarted run stay bit-identical.
-    pub fn checkpoint(&mut self) -> Checkpoint<PairHistory<F>, WallHistory<F>> {
-        self.laws.many_laws_mut().invalidate();
-        self.lists_stale = true;
+    /// Taking a checkpoint changes nothing: this run continues as if none
+    /// had been taken, and a run restored from the checkpoint follows the
+    /// same path, bit for bit.
+    pub fn checkpoint(&self) -> Checkpoint<PairHistory<F>, WallHistory<F>> {
         let mut c = Checkpoint::new(self.particles.clone(), self.domain, self.step, self.time, self.dt, self.seed);
         c.pair_histories = self.pair_list.histories();
         c.wall_histories = self.wall_history.clone();
@@ -506,20 +506,35 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
         c.diameter = self.diameter;
         c.forces = self.force.clone();
         c.torques = self.torque.clone();
+        if !self.lists_stale {
+            c.list_reference = self.ref_pos.clone();
+        }
+        c.many_state = self.laws.many_laws().save_state();
         c
     }
 
     /// Writes [`checkpoint`](Self::checkpoint) atomically (temp file + rename) to `path`.
     #[cfg(feature = "io")]
-    pub fn write_checkpoint(&mut self, path: impl AsRef<std::path::Path>) -> Result<()> {
+    pub fn write_checkpoint(&self, path: impl AsRef<std::path::Path>) -> Result<()> {
         self.checkpoint().write_atomic(path)
     }
 
     /// Continues from a checkpoint: replaces the state by the checkpoint's
     /// and keeps this simulation's laws, interface law, integrator and
     /// observers. The run then continues bit-identically to the one that
-    /// wrote the checkpoint. Errors when the checkpoint does not fit this
-    /// scene (integrator, domain, interface law, array lengths).
+    /// wrote the checkpoint, and to that run had it not taken one: the
+    /// neighbour lists are rebuilt from the positions of their last build
+    /// ([`Checkpoint::list_reference`]) and the many-body laws take over
+    /// their state ([`Force::load_state`]). A checkpoint without them
+    /// (file format 1) restores with lists rebuilt at the next step and
+    /// the many-body laws starting afresh (the lateral force with a fresh
+    /// visibility search): a valid continuation, not the same path.
+    ///
+    /// Errors when the checkpoint does not fit this scene (integrator,
+    /// domain, interface law, array lengths, a many-body state of another
+    /// law or an inconsistent one). These checks come first: on such an
+    /// error the simulation is unchanged, but for the many-body laws'
+    /// caches, which are dropped.
     pub fn restore(&mut self, c: &Checkpoint<PairHistory<F>, WallHistory<F>>) -> Result<()> {
         c.validate()?;
         let n = c.particles.len();
@@ -550,7 +565,10 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
                 ),
             ));
         }
-        self.laws.many_laws_mut().invalidate();
+        if let Err(e) = self.laws.many_laws_mut().load_state(&c.many_state) {
+            self.laws.many_laws_mut().invalidate();
+            return Err(e);
+        }
         self.particles = c.particles.clone();
         self.step = c.step;
         self.time = c.time;
@@ -566,16 +584,50 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
         self.lists_stale = true;
         self.tags = vec![Tag::default(); n];
         self.coeff = vec![Default::default(); n];
+        self.stats = StepStats::default();
+        if !c.list_reference.is_empty() {
+            // the lists as the running simulation had them: built from the
+            // positions of their last build (the radial kernel's lanes, and
+            // so its sums, depend on the list, not only on the pairs within
+            // the cutoff), with the same reference for the displacement check
+            self.with_pool(|s| s.rebuild_lists_at(&c.list_reference))?;
+        }
         if c.forces.is_empty() {
             self.force = vec![Vec3::ZERO; n];
             self.torque = vec![Vec3::ZERO; n];
             self.with_pool(|s| s.evaluate(None, true, 0.0))?;
+            // the evaluation has served a step from the many-body laws' state: take it over as saved
+            self.laws.many_laws_mut().load_state(&c.many_state)?;
         } else {
             // the stored forces; the tags and coefficients of the restored state
             self.force = c.forces.clone();
             self.torque = c.torques.clone();
             self.refresh_tags();
         }
+        Ok(())
+    }
+
+    /// Builds both neighbour lists for particle positions `at` (the current
+    /// particles otherwise) and takes `at` as their reference positions.
+    fn rebuild_lists_at(&mut self, at: &[Vec3]) -> Result<()> {
+        let n = self.particles.len();
+        let use_pairs = self.laws.pair_laws().active() && n > 1;
+        let use_radial = self.laws.radial_laws().active() && n > 1;
+        if !(use_pairs || use_radial) {
+            return Ok(());
+        }
+        let mut then = self.particles.clone();
+        then.pos_mut().copy_from_slice(at);
+        if use_pairs {
+            self.pair_list.update_with_motion(&then, &self.domain, self.laws.pair_laws().cutoff(), true)?;
+        }
+        if use_radial {
+            let parallel = self.parallel();
+            self.radial_list.rebuild(&then, &self.domain, self.laws.radial_laws().cutoff(), parallel)?;
+        }
+        self.ref_pos.clear();
+        self.ref_pos.extend_from_slice(at);
+        self.lists_stale = false;
         Ok(())
     }
 

@@ -6,6 +6,7 @@
 use super::LateralLaw;
 use crate::bessel::k0_k1;
 use dryfilm_core::{SystemView, Vec3};
+use serde::{Deserialize, Serialize};
 
 /// One directed visibility found by a fresh search: sphere `i` sees `j`
 /// with the one-sided ratio `beta`; separation x_j − x_i = (dx, dy) \[m\].
@@ -41,7 +42,7 @@ impl Found<'_> {
 /// One cached pair a–b: F_a += 2πγ Q_a Q_b g(L̂)/L̂ β_a d, F_b −= … β_b d,
 /// with d = (dx, dy) + u_b − u_a the separation at the last build plus the
 /// horizontal displacements since then.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub(super) struct Link {
     pub a: u32,
     pub b: u32,
@@ -53,8 +54,10 @@ pub(super) struct Link {
     pub lc: f64,
 }
 
-/// The visibility list and what it was built from.
-#[derive(Debug, Clone, Default)]
+/// The visibility list and what it was built from: everything the reuse
+/// decision and the reused forces read, so a copy (a checkpoint's,
+/// through serde) takes the same decisions.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub(super) struct VisCache {
     /// A list is held and may be reused (subject to the checks).
     pub valid: bool,
@@ -80,6 +83,32 @@ impl VisCache {
     pub fn clear(&mut self) {
         self.valid = false;
         self.links.clear();
+    }
+
+    /// Checks that a deserialised cache is consistent (so that its use
+    /// cannot index out of bounds): one id, radius, protrusion flag,
+    /// reference and displacement per sphere; every link a < b between
+    /// spheres of the list; no links without a valid list. `Err` says what is wrong.
+    pub fn check_consistent(&self) -> Result<(), String> {
+        let n = self.ids.len();
+        let lens = [
+            ("radii", self.radius.len()),
+            ("protrusion flags", self.protr.len()),
+            ("reference positions", self.reference.len()),
+            ("displacements", self.disp.len()),
+        ];
+        for (what, len) in lens {
+            if len != n {
+                return Err(format!("{len} {what} for {n} ids"));
+            }
+        }
+        if !self.valid && !self.links.is_empty() {
+            return Err(format!("{} links without a valid list", self.links.len()));
+        }
+        if let Some(l) = self.links.iter().find(|l| !(l.a < l.b && (l.b as usize) < n)) {
+            return Err(format!("link ({}, {}) does not name two spheres a < b of {n}", l.a, l.b));
+        }
+        Ok(())
     }
 
     /// Whether the list may serve the system `sys` whose protrusion flags

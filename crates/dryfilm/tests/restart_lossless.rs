@@ -1,0 +1,103 @@
+//! Checkpoint → restore is lossless: a run of N steps and the same run
+//! checkpointed at step k, rebuilt from the checkpoint (through its file
+//! bytes) and continued for N − k steps end in the same state, bit for
+//! bit. The independent expectation is the uninterrupted run itself, which
+//! never takes a checkpoint.
+//!
+//! The scene is the paper's physics ([`scenes::build`] of the
+//! `paper-monolayer` preset, every force on: contact with MDR springs,
+//! DLVO on the radial fast path, vertical and lateral capillary forces with
+//! the preset's visibility-list reuse δ_β = 0.02 r, wall laws, Brownian
+//! noise) in a small box at h/d = 0.8, where every sphere protrudes and the
+//! lateral force serves most steps from its cached visibility list, and
+//! spheres are in contact. Checkpoint steps off and on the storage-sort
+//! grid (every 1000 steps) and between neighbour-list rebuilds test that
+//! the restored simulation rebuilds neither list where the uninterrupted
+//! one does not.
+#![cfg(feature = "io")]
+
+use dryfilm::io::{CheckpointFile, SceneFile};
+use dryfilm::scenes::{self, FilmCheckpoint, FilmSim};
+
+/// 40 spheres (d = 50 nm) in a 0.4 µm box, placed in a 55 nm film that
+/// drains to 40 nm (h/d = 0.8) within the first 500 steps and stays there.
+fn scene(threads: usize) -> SceneFile {
+    let mut s = scenes::preset("paper-monolayer").unwrap();
+    s.domain.lx_nm = 400.0;
+    s.domain.ly_nm = 400.0;
+    let r = s.particles.random.as_mut().unwrap();
+    r.count = 40;
+    r.film_thickness_nm = 55.0;
+    s.interface = dryfilm::io::scene::InterfaceSection {
+        constant_rate: None,
+        tabulated: Some(dryfilm::io::scene::Tabulated { points_us_nm: vec![[0.0, 55.0], [0.005, 40.0]] }),
+    };
+    s.run.threads = threads;
+    s
+}
+
+/// Every f64 of the state as bits (positions, velocities, angular velocities, forces).
+fn bits(sim: &FilmSim) -> Vec<u64> {
+    let p = sim.particles();
+    p.pos()
+        .iter()
+        .chain(p.vel())
+        .chain(p.omega())
+        .chain(sim.forces())
+        .chain(sim.torques())
+        .flat_map(|v| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()])
+        .collect()
+}
+
+fn lateral(sim: &FilmSim) -> &dryfilm::capillary::LateralCapillary {
+    sim.laws().many.as_ref().expect("the preset has the lateral force")
+}
+
+/// Runs `n` steps uninterrupted, and the same scene checkpointed at `k`,
+/// restored from the checkpoint's bytes and run to `n`.
+fn check(k: u64, n: u64, threads: usize) {
+    let s = scene(threads);
+    let mut a = scenes::build(&s).unwrap();
+    a.run_steps(n).unwrap();
+
+    let mut b = scenes::build(&s).unwrap();
+    b.run_steps(k).unwrap();
+    let lat = lateral(&b);
+    assert!(lat.stats().protruding >= 2, "step {k}: the lateral force must act: {:?}", lat.stats());
+    assert!(lat.rebuilds() < lat.evaluations() / 2, "step {k}: most steps must reuse the visibility list");
+    assert!(b.stats().contacts > 0, "step {k}: the scene must have contacts: {:?}", b.stats());
+    assert!(b.radial_pairs() > 0);
+    let c = b.checkpoint();
+    assert!(!c.many_state.is_empty(), "the checkpoint carries the visibility list");
+    assert_eq!(c.list_reference.len(), c.particles.len(), "and the positions of the last list build");
+    let bytes = c.to_bytes().unwrap();
+    let back = FilmCheckpoint::from_bytes(&bytes, "mem").unwrap();
+    assert_eq!(back, c, "the file carries every field");
+    // taking a checkpoint does not change the run
+    b.run_steps(n - k).unwrap();
+    assert!(bits(&a) == bits(&b), "checkpoint at {k}: the run that took it left the uninterrupted path");
+
+    let mut r = scenes::restore(&s, &back).unwrap();
+    assert_eq!(r.step_count(), k);
+    r.run_steps(n - k).unwrap();
+    assert_eq!(r.step_count(), n);
+    assert!(bits(&a) == bits(&r), "checkpoint at {k}: the restored run left the uninterrupted path");
+    // the same decisions of the lateral force (fresh searches, list age)
+    let (la, lr) = (lateral(&a), lateral(&r));
+    assert_eq!(la.stats(), lr.stats());
+    assert_eq!(la.screened_pairs().len(), lr.screened_pairs().len());
+}
+
+#[test]
+fn restored_runs_follow_the_uninterrupted_path_bit_for_bit() {
+    // off the sort grid, on it (the sort at 2000 invalidates every list)
+    // and just after it
+    for k in [1234, 2000, 2001] {
+        check(k, 3000, 1);
+    }
+}
+
+#[test]
+fn restored_runs_follow_the_uninterrupted_path_on_two_threads() {
+    check(1500, 2500, 2);
+}

@@ -364,3 +364,91 @@ fn mean_diameter(p: &Particles) -> f64 {
         2.0 * p.radius().iter().sum::<f64>() / p.len() as f64
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Force, NeighbourQuery, SystemView};
+
+    /// A many-body law whose state is a counter.
+    #[derive(Debug, Default)]
+    struct Counter(u64, &'static str);
+    impl Force for Counter {
+        fn accumulate<Q: NeighbourQuery>(
+            &mut self,
+            _: &SystemView<'_>,
+            _: &Q,
+            _: &mut [Vec3],
+            _: &mut [Vec3],
+        ) -> Result<()> {
+            self.0 += 1;
+            Ok(())
+        }
+        fn invalidate(&mut self) {
+            self.0 = 0;
+        }
+        fn save_state(&self) -> ForceState {
+            ForceState::encode(self.1, 1, &self.0)
+        }
+        fn load_state(&mut self, s: &ForceState) -> Result<()> {
+            self.0 = s.decode(self.1, 1)?.unwrap_or(0);
+            Ok(())
+        }
+    }
+
+    /// A law without state.
+    struct Plain;
+    impl Force for Plain {
+        fn accumulate<Q: NeighbourQuery>(
+            &mut self,
+            _: &SystemView<'_>,
+            _: &Q,
+            _: &mut [Vec3],
+            _: &mut [Vec3],
+        ) -> Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn composites_save_and_load_each_members_state() {
+        assert!(().save_state().is_empty() && Plain.save_state().is_empty());
+        assert!(Option::<Counter>::None.save_state().is_empty());
+        let a = (Counter(3, "a"), Plain, (Counter(5, "b"), Some(Counter(7, "c"))));
+        let s = a.save_state();
+        let paths: Vec<(&[u32], &str)> = s.parts.iter().map(|p| (p.path.as_slice(), p.law.as_str())).collect();
+        assert_eq!(paths, [(&[0][..], "a"), (&[2, 0][..], "b"), (&[2, 1][..], "c")]);
+        let mut b = (Counter(0, "a"), Plain, (Counter(0, "b"), Some(Counter(0, "c"))));
+        b.load_state(&s).unwrap();
+        assert_eq!((b.0 .0, b.2 .0 .0, b.2 .1.as_ref().unwrap().0), (3, 5, 7));
+        // an empty state (a checkpoint of format 1) starts every law afresh
+        b.load_state(&ForceState::empty()).unwrap();
+        assert_eq!((b.0 .0, b.2 .0 .0, b.2 .1.as_ref().unwrap().0), (0, 0, 0));
+        // a law switched off drops its part; a law without state ignores one
+        let mut off = (Counter(0, "a"), Plain, (Counter(0, "b"), None::<Counter>));
+        off.load_state(&s).unwrap();
+        assert_eq!((off.0 .0, off.2 .0 .0), (3, 5));
+        Plain.load_state(&s).unwrap();
+        // members in another order: the law names do not match
+        let mut swapped = (Counter(0, "b"), Plain, (Counter(0, "a"), None::<Counter>));
+        let e = swapped.load_state(&s).unwrap_err();
+        assert!(matches!(&e, Error::Mismatch { .. }), "{e}");
+        assert!(e.to_string().contains("`b` version 1") && e.to_string().contains("`a` version 1"), "{e}");
+    }
+
+    #[test]
+    fn decode_refuses_other_versions_and_bad_data() {
+        let s = ForceState::encode("x", 2, &(1.5f64, vec![1u32, 2]));
+        let v: (f64, Vec<u32>) = s.decode("x", 2).unwrap().unwrap();
+        assert_eq!(v, (1.5, vec![1, 2]));
+        assert!(matches!(s.decode::<(f64, Vec<u32>)>("x", 1), Err(Error::Mismatch { .. })));
+        assert!(matches!(s.decode::<(f64, Vec<u32>, u8)>("x", 2), Err(Error::Malformed { .. })));
+        assert!(matches!(s.decode::<f64>("x", 2), Err(Error::Malformed { .. })), "undecoded bytes");
+        let mut nested = s.clone();
+        nested.parts[0].path = vec![0];
+        assert!(matches!(nested.decode::<(f64, Vec<u32>)>("x", 2), Err(Error::Malformed { .. })));
+        assert_eq!(nested.member(0), s);
+        assert!(nested.member(1).is_empty());
+        assert_eq!(ForceState::empty().decode::<f64>("x", 2).unwrap(), None);
+    }
+}

@@ -197,7 +197,10 @@ impl<H: History, W: History> CheckpointFile for Checkpoint<H, W> {
             postcard::take_from_bytes(rest).map_err(undecodable)?
         };
         if !rest.is_empty() {
-            return Err(bad(format!("{} undecoded bytes at the end of the payload", rest.len())));
+            return Err(bad(format!(
+                "{} undecoded bytes at the end of the payload (format version {version})",
+                rest.len()
+            )));
         }
         ckpt.validate().map_err(|e| match e {
             Error::Malformed { what, .. } => bad(what),

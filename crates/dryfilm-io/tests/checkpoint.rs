@@ -4,8 +4,9 @@ mod common;
 
 use common::{random_film, temp_dir, Rng};
 use dryfilm_core::{pair_key, ConstantEvaporation, Error, Particles, Vec3};
+use dryfilm_io::checkpoint::StatePart;
 use dryfilm_io::checkpoint::HEADER_LEN;
-use dryfilm_io::{Checkpoint, CheckpointFile, InterfaceRecord, CHECKPOINT_MAGIC, CHECKPOINT_VERSION};
+use dryfilm_io::{Checkpoint, CheckpointFile, ForceState, InterfaceRecord, CHECKPOINT_MAGIC, CHECKPOINT_VERSION};
 
 /// Pair history: a tangential spring and a counter; wall history: a spring.
 type H = (Vec3, u32);
@@ -28,7 +29,14 @@ fn sample(n: usize) -> Checkpoint<H, W> {
     c.integrator = "explicit-euler".into();
     c.forces = (0..n).map(|k| Vec3::new(k as f64, 1e-12, -3e-15)).collect();
     c.torques = vec![Vec3::new(0.0, 1e-20, 0.0); n];
-    c.extra.insert("grid.reference_positions".into(), vec![1, 2, 3, 255]);
+    c.extra.insert("scene".into(), vec![1, 2, 3, 255]);
+    c.list_reference = c.particles.pos().iter().map(|x| *x + Vec3::new(1e-10, -0.0, 3e-300)).collect();
+    c.many_state = ForceState {
+        parts: vec![
+            StatePart { path: vec![], law: "a".into(), version: 3, data: vec![0, 255, 7] },
+            StatePart { path: vec![1, 0], law: "b".into(), version: 1, data: Vec::new() },
+        ],
+    };
     c
 }
 
@@ -43,6 +51,7 @@ fn f64_bits(c: &Checkpoint<H, W>) -> Vec<u64> {
         .chain(&c.forces)
         .chain(&c.torques)
         .chain(&c.wall_histories)
+        .chain(&c.list_reference)
         .for_each(&mut push3);
     c.pair_histories.iter().for_each(|(_, (x, _))| push3(x));
     v.extend(p.radius().iter().chain(p.mass()).chain(p.inertia()).map(|x| x.to_bits()));
@@ -157,9 +166,14 @@ fn wrong_magic_version_flags_and_types() {
     let e = Checkpoint::<H, W>::from_bytes(b"some text file, not a checkpoint at all", "m").unwrap_err().to_string();
     assert!(e.contains("magic"), "{e}");
     let mut b = bytes.clone();
-    b[8..12].copy_from_slice(&2u32.to_le_bytes());
+    b[8..12].copy_from_slice(&3u32.to_le_bytes());
     let e = Checkpoint::<H, W>::from_bytes(&b, "v").unwrap_err().to_string();
-    assert!(e.contains("version 2") && e.contains("newer"), "{e}");
+    assert!(e.contains("version 3") && e.contains("newer"), "{e}");
+    // a version-2 payload announced as version 1 does not decode as one (and says which version it tried)
+    let mut b = bytes.clone();
+    b[8..12].copy_from_slice(&1u32.to_le_bytes());
+    let e = Checkpoint::<H, W>::from_bytes(&b, "v").unwrap_err().to_string();
+    assert!(e.contains("format version 1"), "{e}");
     let mut b = bytes.clone();
     b[8..12].copy_from_slice(&0u32.to_le_bytes());
     assert!(Checkpoint::<H, W>::from_bytes(&b, "v").unwrap_err().to_string().contains("version 0"));
@@ -252,6 +266,8 @@ fn inconsistent_states_are_refused_on_write_and_read() {
         ("interface record time", Box::new(|c| c.interface.time = 0.0)),
         ("diameter", Box::new(|c| c.diameter = 0.0)),
         ("not finite", Box::new(|c| c.particles.pos_mut()[1] = Vec3::new(f64::INFINITY, 0.0, 0.0))),
+        ("list reference positions", Box::new(|c| c.list_reference.truncate(3))),
+        ("list reference position", Box::new(|c| c.list_reference[2].y = f64::NAN)),
     ];
     for (what, f) in cases {
         let mut c = base.clone();
@@ -285,4 +301,56 @@ fn particle_arrays_of_different_lengths_are_refused() {
     c = sample(3);
     c.particles = serde_json::from_value(v).unwrap();
     assert!(c.validate().unwrap_err().to_string().contains("next id"));
+}
+
+/// A file of format version 1 (before the list reference and the
+/// many-body state were added), encoded here independently: the header
+/// with version 1, then the postcard encoding of the type names and the
+/// checkpoint's first 15 fields in order. It reads back with both new
+/// fields empty and every other field bit for bit.
+#[test]
+fn files_of_format_version_1_are_read_without_the_new_fields() {
+    assert_eq!(CHECKPOINT_VERSION, 2);
+    assert_eq!(dryfilm_io::CHECKPOINT_OLDEST_VERSION, 1);
+    let c = sample(40);
+    let types = (std::any::type_name::<H>(), std::any::type_name::<W>());
+    let v1 = (
+        &c.particles,
+        &c.pair_histories,
+        &c.wall_histories,
+        c.step,
+        c.time,
+        c.dt,
+        c.seed,
+        &c.interface,
+        &c.integrator,
+        &c.domain,
+        c.diameter,
+        &c.forces,
+        &c.torques,
+        &c.extra,
+        &c.created_by,
+    );
+    let payload = postcard::to_stdvec(&(types, v1)).unwrap();
+    let mut bytes = Vec::new();
+    bytes.extend_from_slice(&CHECKPOINT_MAGIC);
+    bytes.extend_from_slice(&1u32.to_le_bytes());
+    bytes.extend_from_slice(&0u32.to_le_bytes());
+    bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    bytes.extend_from_slice(&dryfilm_io::checkpoint::crc32(&payload).to_le_bytes());
+    bytes.extend_from_slice(&payload);
+    let back = Checkpoint::<H, W>::from_bytes(&bytes, "v1.ckpt").unwrap();
+    let mut want = c.clone();
+    want.list_reference.clear();
+    want.many_state = ForceState::empty();
+    assert_eq!(back, want);
+    assert_eq!(f64_bits(&back), f64_bits(&want));
+    // written again, it is a version-2 file of the same state
+    let again = back.to_bytes().unwrap();
+    assert_eq!(u32::from_le_bytes(again[8..12].try_into().unwrap()), 2);
+    assert_eq!(Checkpoint::<H, W>::from_bytes(&again, "v2").unwrap(), want);
+    // a truncated version-1 file is a typed error too
+    for len in [HEADER_LEN + 1, bytes.len() - 1] {
+        assert!(matches!(Checkpoint::<H, W>::from_bytes(&bytes[..len], "v1"), Err(Error::Malformed { .. })));
+    }
 }

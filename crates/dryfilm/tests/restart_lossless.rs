@@ -101,3 +101,27 @@ fn restored_runs_follow_the_uninterrupted_path_bit_for_bit() {
 fn restored_runs_follow_the_uninterrupted_path_on_two_threads() {
     check(1500, 2500, 2);
 }
+
+/// A checkpoint without the list reference and the many-body state (what
+/// a file of format 1 reads back as) still restores: the lateral force
+/// then searches afresh at the first step, where the lossless restore
+/// reuses the list as the uninterrupted run does.
+#[test]
+fn a_checkpoint_without_the_saved_state_restores_with_a_fresh_search() {
+    let s = scene(1);
+    let mut a = scenes::build(&s).unwrap();
+    a.run_steps(1234).unwrap();
+    let mut old = a.checkpoint();
+    old.list_reference.clear();
+    old.many_state = dryfilm::core::ForceState::empty();
+    let searches = lateral(&a).rebuilds();
+    a.step().unwrap();
+    assert!(!lateral(&a).stats().rebuilt, "the uninterrupted run reuses its list at step 1235");
+    let mut r = scenes::restore(&s, &old).unwrap();
+    r.step().unwrap();
+    assert!(lateral(&r).stats().rebuilt, "the restored run searches afresh");
+    // its counters start from the rebuilt simulation's, not the saved ones
+    assert!(lateral(&r).rebuilds() < searches);
+    r.run_steps(200).unwrap();
+    assert_eq!(r.step_count(), 1435);
+}

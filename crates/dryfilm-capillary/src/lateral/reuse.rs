@@ -279,3 +279,42 @@ impl VisCache {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn link(a: u32, b: u32) -> Link {
+        Link { a, b, beta_a: 1.0, beta_b: 1.0, dx: 0.0, dy: 0.0, lc: 1.0 }
+    }
+
+    #[test]
+    fn consistency_check_names_what_is_wrong() {
+        let ok = VisCache {
+            valid: true,
+            age: 1,
+            ids: vec![0, 1, 2],
+            radius: vec![1.0; 3],
+            protr: vec![true; 3],
+            reference: vec![[0.0; 2]; 3],
+            disp: vec![[0.0; 2]; 3],
+            links: vec![link(0, 1), link(1, 2)],
+            ..VisCache::default()
+        };
+        assert_eq!(ok.check_consistent(), Ok(()));
+        assert_eq!(VisCache::default().check_consistent(), Ok(()));
+        let cases: [(&str, fn(&mut VisCache)); 5] = [
+            ("2 radii for 3 ids", |c| c.radius.truncate(2)),
+            ("4 displacements", |c| c.disp.push([0.0; 2])),
+            ("link (1, 3)", |c| c.links.push(link(1, 3))),
+            ("link (2, 1)", |c| c.links.push(link(2, 1))),
+            ("2 links without a valid list", |c| c.valid = false),
+        ];
+        for (want, f) in cases {
+            let mut c = ok.clone();
+            f(&mut c);
+            let e = c.check_consistent().unwrap_err();
+            assert!(e.contains(want), "{want}: {e}");
+        }
+    }
+}

@@ -16,15 +16,18 @@
 //! # The journal
 //!
 //! The run advances in segments of [`restart_grid`] steps (1000 for the
-//! paper's scenes). At the end of each segment it takes a checkpoint in
-//! memory and continues from it exactly as `dryfilm resume` would
-//! (`scenes::restore`); when a checkpoint is due (by step count, by wall
-//! time, or because SIGINT/SIGTERM arrived) it first fsyncs the time series
-//! and the trajectory, then writes the checkpoint atomically. So every
-//! checkpoint on disk lies on the grid, the outputs hold every record up to
-//! it, and a run killed at any moment and resumed takes the same path, bit
-//! for bit, as one never interrupted: `resume` cuts the outputs back to the
-//! checkpoint's step ([`RunDir::rollback`]) and appends.
+//! paper's scenes). At the end of each segment, when a checkpoint is due
+//! (by step count, by wall time, or because SIGINT/SIGTERM arrived), it
+//! first fsyncs the time series and the trajectory, then writes the
+//! checkpoint atomically, and continues with the same simulation. So every
+//! checkpoint on disk lies on the grid and the outputs hold every record up
+//! to it. Checkpoints are lossless (`Simulation::restore`: the neighbour
+//! lists and the lateral force's visibility list travel with them), so the
+//! run is the library's uninterrupted run of the scene (`scenes::build`
+//! stepped with `Simulation::run_*`), and a run killed at any moment and
+//! resumed takes the same path, bit for bit: `resume` cuts the outputs back
+//! to the checkpoint's step ([`RunDir::rollback`]), restores the checkpoint
+//! (`scenes::restore`) and appends.
 
 use crate::analyze::LayerJson;
 use crate::check::{check, CheckOptions};
@@ -114,7 +117,7 @@ pub struct RunSummaryJson {
 }
 
 /// Steps between the points where a run may be checkpointed (and where it
-/// always passes through a checkpoint in memory): 1000 for up to 20 000
+/// looks at the signals and the checkpoint clock): 1000 for up to 20 000
 /// spheres, 100 up to 200 000, else 10 (so that SIGTERM is answered within
 /// seconds), and a divisor of `checkpoint_every`. A function of the scene
 /// only, so that a run's path does not depend on when it was interrupted.
@@ -754,13 +757,17 @@ fn drive(
         if sim.step_count() != next || stop.reached(sim.time(), sim.dt(), sim.h_over_d()) {
             continue;
         }
-        // A grid point: a checkpoint in memory, on disk when due, and the run continues from it.
+        // A grid point: a checkpoint on disk when due; the run goes on with
+        // the same simulation (the checkpoint is lossless: restoring it in
+        // memory, as dryfilm did before file format 2, would change nothing
+        // but cost a scene build, ≈ 3 % of a 1000-step segment of the paper's
+        // monolayer: crates/dryfilm/examples/restore_cost.rs)
         let signal = signals::received();
-        let mut c = sim.checkpoint();
         let due = signal.is_some()
             || (o.checkpoint_every > 0 && next.is_multiple_of(o.checkpoint_every))
             || (interval > 0.0 && last_checkpoint.elapsed().as_secs_f64() >= interval);
         if due {
+            let mut c = sim.checkpoint();
             if let Err(e) = write_checkpoint(rd, scene, &outputs, &mut c) {
                 return Err(fail(&sim, &outputs, checkpoint_step, e));
             }
@@ -790,11 +797,6 @@ fn drive(
                 ),
             });
         }
-        match scenes::restore(scene, &c) {
-            Ok(s) => sim = s,
-            Err(e) => return Err(fail(&sim, &outputs, checkpoint_step, e)),
-        }
-        outputs.attach(&mut sim);
     }
     let _ = outputs.progress.with(|p| p.clear());
     // The end: last records, the final checkpoint, the summary, then the pictures.

@@ -219,9 +219,16 @@ impl<H: History, W: History> CheckpointFile for Checkpoint<H, W> {
         let types = (std::any::type_name::<H>(), std::any::type_name::<W>());
         write_atomic_with(path, |f| {
             f.write_all(&header(0, 0))?;
-            let mut w = Summing { inner: BufWriter::with_capacity(1 << 20, &mut *f), crc: Crc32::new(), len: 0 };
-            postcard::to_io(&(types, self), &mut w)
-                .map_err(|e| std::io::Error::other(format!("encoding the checkpoint: {e}")))?;
+            let mut w =
+                Summing { inner: BufWriter::with_capacity(1 << 20, &mut *f), crc: Crc32::new(), len: 0, failed: None };
+            if let Err(e) = postcard::to_io(&(types, self), &mut w) {
+                // postcard reports a failed write as its own error: pass the
+                // write's on (a full disk must say so)
+                return Err(w
+                    .failed
+                    .take()
+                    .unwrap_or_else(|| std::io::Error::other(format!("encoding the checkpoint: {e}"))));
+            }
             w.inner.flush()?;
             let (len, crc) = (w.len, w.crc.finish());
             drop(w);
@@ -247,22 +254,33 @@ fn header(len: u64, crc: u32) -> [u8; HEADER_LEN] {
     h
 }
 
-/// A writer that passes bytes on and keeps their count and CRC-32.
+/// A writer that passes bytes on and keeps their count and CRC-32, and
+/// the first write error (kind and message).
 struct Summing<Wr: Write> {
     inner: Wr,
     crc: Crc32,
     len: u64,
+    failed: Option<std::io::Error>,
 }
 
 impl<Wr: Write> Write for Summing<Wr> {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        let k = self.inner.write(buf)?;
+        let k = self.inner.write(buf).inspect_err(|e| self.note(e))?;
         self.crc.update(&buf[..k]);
         self.len += k as u64;
         Ok(k)
     }
     fn flush(&mut self) -> std::io::Result<()> {
-        self.inner.flush()
+        self.inner.flush().inspect_err(|e| self.note(e))
+    }
+}
+
+impl<Wr: Write> Summing<Wr> {
+    /// Keeps (kind and message of) the first write error.
+    fn note(&mut self, e: &std::io::Error) {
+        if self.failed.is_none() {
+            self.failed = Some(std::io::Error::new(e.kind(), e.to_string()));
+        }
     }
 }
 

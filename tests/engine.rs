@@ -238,8 +238,10 @@ fn checkpoint_restart_continues_bit_identically() {
 }
 
 /// The same with the lateral capillary force reusing its visibility list
-/// between fresh searches: taking the checkpoint drops the list in the
-/// running simulation exactly as the restart does, so both stay identical.
+/// between fresh searches: the list travels in the checkpoint, so the
+/// restored run takes the same decisions as the one that took it
+/// (crates/dryfilm/tests/restart_lossless.rs also compares with a run that
+/// never took a checkpoint).
 #[test]
 fn checkpoint_restart_with_cached_visibility_lists() {
     let make = || {

@@ -72,10 +72,10 @@
 //! change, or an optional age cap is reached
 //! ([`LateralCapillary::with_rebuild_threshold`],
 //! [`LateralCapillary::with_max_list_age`]). δ_β = 0, the **default**,
-//! searches at every evaluation and keeps no list: the list is not part of
-//! a checkpoint, so with reuse on a restarted run is not bit-identical to
-//! an uninterrupted one unless both drop the list at the checkpoint step
-//! ([`LateralCapillary::invalidate`]). An evaluation that searches
+//! searches at every evaluation and keeps no list. The list is part of a
+//! checkpoint ([`Force::save_state`] / [`Force::load_state`]), so with
+//! reuse on a restored run takes the same decisions as the uninterrupted
+//! one, bit for bit. An evaluation that searches
 //! returns bitwise the forces of δ_β = 0; a reused one equals
 //! 2πγ Q_i Q_j β g(L̂)/L̂ · d summed over the cached pairs
 //! ([`LateralCapillary::screened_pairs`]) to rounding, and conserves

@@ -303,7 +303,8 @@ mod tests {
         };
         assert_eq!(ok.check_consistent(), Ok(()));
         assert_eq!(VisCache::default().check_consistent(), Ok(()));
-        let cases: [(&str, fn(&mut VisCache)); 5] = [
+        type Case = (&'static str, fn(&mut VisCache));
+        let cases: [Case; 5] = [
             ("2 radii for 3 ids", |c| c.radius.truncate(2)),
             ("4 displacements", |c| c.disp.push([0.0; 2])),
             ("link (1, 3)", |c| c.links.push(link(1, 3))),

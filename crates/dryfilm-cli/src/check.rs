@@ -142,6 +142,34 @@ pub fn check(scene: &SceneFile, opts: &CheckOptions) -> CheckReport {
         },
         (Err(e), _) | (_, Err(e)) => d.push(lib_issue("integrator", &e)),
     }
+    // The early step of a phase schedule, against the early phase's limits.
+    if let (Some((dt, _)), Ok(input), Ok(integ)) =
+        (scene.early_dt(), scenes::early_advisor_input(scene), scenes::integrator(scene))
+    {
+        match advise_dyn(&input, &integ) {
+            Ok(r) => {
+                if let Some(text) = &mut report.advisor {
+                    text.push_str(&format!(
+                        "\nearly step, while h/d > {} (isolated contacts, network factor 1):\n{r}",
+                        scene.integrator.early_above_h_over_d.unwrap_or(f64::NAN)
+                    ));
+                }
+                let key = "integrator.early_dt_ns";
+                match r.check(dt, DtPolicy::Error) {
+                    Ok(w) => {
+                        for m in w.into_iter().skip(r.notes.len()) {
+                            d.push(Issue::warning(key, format!("early step: {m}")));
+                        }
+                    }
+                    Err(e) => d.push(Issue::error(
+                        key,
+                        format!("invalid parameter `{key}` = {}: {e}", scene.integrator.early_dt_ns.unwrap_or(f64::NAN)),
+                    )),
+                }
+            }
+            Err(e) => d.push(lib_issue("integrator", &e)),
+        }
+    }
     // The particles (unless the placement alone would take long: then `run` does it).
     if let Some(r) = &scene.particles.random {
         let moves = r.count as f64 * (r.sweeps as f64 + 1.0);

@@ -691,7 +691,7 @@ fn drive(
         gsd: gsd.map(|g| Shared::new(g, start.gsd_last, o.gsd_every)),
         csv: csv.map(|c| Shared::new(c, start.csv_last, o.csv_every)),
         pictures: pictures.map(|p| Shared::new(p, None, 0)),
-        progress: Shared::new(Progress::new(mode, start.step, stop.end_step(sim.dt()), n), None, 0),
+        progress: Shared::new(Progress::new(mode, start.step, stop.end_step_of(scene), n), None, 0),
         xyz_every: o.xyz_every.max(1),
         gsd_every: o.gsd_every.max(1),
         csv_every: o.csv_every.max(1),

@@ -147,7 +147,13 @@ const VALUE_UNITS: &[(&str, Dim, f64)] = &[
 ];
 
 /// Keys that may be absent from a resolved scene (optional fields).
-const OPTIONAL_KEYS: [&str; 3] = ["run.end_time_us", "run.stop_at_h_over_d", "particles.coverage"];
+const OPTIONAL_KEYS: [&str; 5] = [
+    "run.end_time_us",
+    "run.stop_at_h_over_d",
+    "particles.coverage",
+    "integrator.early_dt_ns",
+    "integrator.early_above_h_over_d",
+];
 
 /// Whole-path aliases: user path → schema paths.
 fn alias(path: &str) -> Option<&'static [&'static str]> {

@@ -76,6 +76,24 @@ fn toml_round_trips_exactly() {
         assert_eq!(SceneFile::load(&path).unwrap(), scene, "load → save → load");
         assert_eq!(std::fs::read_to_string(&path).unwrap(), text, "save is deterministic");
     }
+    // the early step: absent keys are not written (a scene without them
+    // reads and writes as before), present ones round-trip
+    let text = SceneFile::paper_monolayer().to_toml_string().unwrap();
+    assert!(!text.contains("early"), "{text}");
+    let mut sched = SceneFile::paper_monolayer();
+    sched.integrator.early_dt_ns = Some(0.04);
+    sched.integrator.early_above_h_over_d = Some(1.2);
+    sched.validate().unwrap();
+    let t = sched.to_toml_string().unwrap();
+    assert!(t.contains("early_dt_ns = 0.04\n") && t.contains("early_above_h_over_d = 1.2\n"), "{t}");
+    let back = SceneFile::from_toml_str(&t).unwrap();
+    assert_eq!(back, sched);
+    let (dt, above) = back.early_dt().unwrap();
+    assert!((dt / 4e-11 - 1.0).abs() < 1e-15 && above == 1.2, "{dt} s above h/d {above}");
+    assert_eq!(SceneFile::paper_monolayer().early_dt(), None);
+    // the two keys written by hand into a file give the same scene
+    let plain = text.replace("dt_ns = 0.01\n", "dt_ns = 0.01\nearly_dt_ns = 0.04\nearly_above_h_over_d = 1.2\n");
+    assert_eq!(SceneFile::from_toml_str(&plain).unwrap(), sched);
     let text = SceneFile::paper_monolayer().to_toml_string().unwrap();
     assert!(text.contains("hamaker_J = 8e-21\n"), "small values in scientific notation:\n{text}");
     assert!(text.contains("zeta_mV = -50.0") && text.contains("dt_ns = 0.01") && text.contains("radius_nm = 25.0"));
@@ -320,6 +338,33 @@ fn invalid_cases() -> Vec<(&'static str, Edit, &'static str)> {
             "forces.brownian.enabled = true requires forces.drag.enabled = true",
         ),
         ("dt", |s| s.integrator.dt_ns = 0.0, "`integrator.dt_ns` = 0: must be in [1e-9, 1000] ns"),
+        ("early dt", |s| early(s, -0.02, 1.2), "`integrator.early_dt_ns` = -0.02: must be in [1e-9, 1000] ns"),
+        ("early dt NaN", |s| early(s, f64::NAN, 1.2), "`integrator.early_dt_ns` = NaN: must be in [1e-9, 1000] ns"),
+        ("early dt huge", |s| early(s, 1e4, 1.2), "`integrator.early_dt_ns` = 10000: must be in [1e-9, 1000] ns"),
+        ("early h/d zero", |s| early(s, 0.04, 0.0), "`integrator.early_above_h_over_d` = 0: must be in (0, 1e6]"),
+        (
+            "early h/d inf",
+            |s| early(s, 0.04, f64::INFINITY),
+            "`integrator.early_above_h_over_d` = inf: must be in (0, 1e6]",
+        ),
+        (
+            "early dt alone",
+            |s| s.integrator.early_dt_ns = Some(0.04),
+            "`integrator.early_dt_ns` without `integrator.early_above_h_over_d`",
+        ),
+        (
+            "early h/d alone",
+            |s| s.integrator.early_above_h_over_d = Some(1.2),
+            "`integrator.early_above_h_over_d` without `integrator.early_dt_ns`",
+        ),
+        (
+            "interface step, early",
+            |s| {
+                s.interface.constant_rate.as_mut().unwrap().rate_mm_per_s = 1e5;
+                early(s, 0.05, 1.2);
+            },
+            "with `integrator.early_dt_ns` = 0.05: the interface moves 5 nm in one step",
+        ),
         (
             "interface both",
             |s| s.interface.tabulated = Some(Tabulated { points_us_nm: vec![[0.0, 150.0]] }),
@@ -459,6 +504,10 @@ fn big_sphere(s: &mut SceneFile) {
     s.domain.ly_nm = 400.0;
     s.interface.constant_rate.as_mut().unwrap().h0_nm = 700.0;
     spheres(s)[0] = ExplicitSphere { x_nm: 200.0, y_nm: 200.0, z_nm: 300.0, radius_nm: 300.0, species: 0 };
+}
+fn early(s: &mut SceneFile, dt_ns: f64, above: f64) {
+    s.integrator.early_dt_ns = Some(dt_ns);
+    s.integrator.early_above_h_over_d = Some(above);
 }
 fn fast_interface(s: &mut SceneFile) {
     s.interface.constant_rate.as_mut().unwrap().rate_mm_per_s = 1e5;

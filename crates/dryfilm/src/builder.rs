@@ -49,12 +49,16 @@ pub(crate) struct Common {
     pub(crate) domain: Domain,
     pub(crate) interface: Box<dyn InterfaceLaw>,
     pub(crate) dt: f64,
+    /// The early step `(dt [s], h/d [-])` of [`Scene::early_dt`].
+    pub(crate) early: Option<(f64, f64)>,
     pub(crate) seed: u64,
     pub(crate) threads: usize,
     pub(crate) skin: Option<f64>,
     pub(crate) max_overlap_ratio: f64,
     pub(crate) diameter: Option<f64>,
     pub(crate) advisor: Option<(AdvisorInput, DtPolicy)>,
+    /// The advisor's view of the early phase ([`Scene::check_early_dt`]).
+    pub(crate) early_advisor: Option<AdvisorInput>,
     pub(crate) start_checks: bool,
 }
 
@@ -69,12 +73,14 @@ impl Scene {
                 domain,
                 interface: Box::new(NoInterface),
                 dt: 1e-11,
+                early: None,
                 seed: 0,
                 threads: 1,
                 skin: None,
                 max_overlap_ratio: 0.25,
                 diameter: None,
                 advisor: None,
+                early_advisor: None,
                 start_checks: true,
             },
             laws: Forces::new(),
@@ -141,6 +147,24 @@ impl<F, I> Scene<F, I> {
         self.common.dt = dt;
         self
     }
+    /// A phase time-step schedule: the step `dt` \[s\] (> 0) while the
+    /// film is thicker than `above_h_over_d` \[-\] (> 0) diameters, then
+    /// the scene's [`dt`](Self::dt) from the first step that ends at
+    /// h/d ≤ `above_h_over_d` on (for a film whose early phase, spheres
+    /// submerged and few contacts loaded, tolerates a larger step than the
+    /// late one). The switch is a function of the simulated time alone (the
+    /// interface law), so it is deterministic and a restored checkpoint
+    /// switches where the uninterrupted run does; the time runs on from the
+    /// switch ([`Simulation::time`](crate::Simulation::time)). With
+    /// [`check_dt`](Self::check_dt) the advisor checks this step too, under
+    /// the same policy: against the input of
+    /// [`check_early_dt`](Self::check_early_dt) when given, else against
+    /// the same limits as `dt`. Default: none (the scene's dt throughout).
+    #[must_use]
+    pub fn early_dt(mut self, dt: f64, above_h_over_d: f64) -> Self {
+        self.common.early = Some((dt, above_h_over_d));
+        self
+    }
     /// Seed of the Brownian noise (the placement has its own seed).
     #[must_use]
     pub fn seed(mut self, seed: u64) -> Self {
@@ -192,6 +216,17 @@ impl<F, I> Scene<F, I> {
         self.common.advisor = Some((input, policy));
         self
     }
+    /// The time-step advisor's view of the early phase of
+    /// [`early_dt`](Self::early_dt) (e.g. isolated contacts, network factor
+    /// 1, while the spheres are suspended): the early step is checked
+    /// against it, with [`check_dt`](Self::check_dt)'s policy and the laws'
+    /// stiffnesses. Without it the early step is checked against
+    /// `check_dt`'s input. No effect without `check_dt` and `early_dt`.
+    #[must_use]
+    pub fn check_early_dt(mut self, input: AdvisorInput) -> Self {
+        self.common.early_advisor = Some(input);
+        self
+    }
 }
 
 impl<F: ForceSet, I: SphereIntegrator> Scene<F, I> {
@@ -206,6 +241,10 @@ impl<F: ForceSet, I: SphereIntegrator> Scene<F, I> {
     pub fn build(self) -> Result<Simulation<F, I>> {
         let c = self.common;
         check_non_negative("dt [s]", c.dt)?;
+        if let Some((dt, x)) = c.early {
+            check_positive("early dt [s]", dt)?;
+            check_positive("early dt above h/d [-]", x)?;
+        }
         check_positive("max_overlap_ratio [-]", c.max_overlap_ratio)?;
         let n = c.particles.len();
         let mean_d = if n > 0 { 2.0 * c.particles.radius().iter().sum::<f64>() / n as f64 } else { 1.0 };
@@ -219,6 +258,24 @@ impl<F: ForceSet, I: SphereIntegrator> Scene<F, I> {
             let input = input.with_laws(self.laws.pair_laws(), self.laws.radial_laws(), self.laws.wall_laws());
             let report = advise_dyn(&input, &self.integrator)?;
             warnings = report.check(c.dt, *policy)?;
+            // the early step against the early phase's limits (or the same ones)
+            if let Some((dt, _)) = c.early {
+                let early = match &c.early_advisor {
+                    Some(e) => advise_dyn(
+                        &e.with_laws(self.laws.pair_laws(), self.laws.radial_laws(), self.laws.wall_laws()),
+                        &self.integrator,
+                    )?,
+                    None => report.clone(),
+                };
+                let w = early.check(dt, *policy).map_err(|e| match e {
+                    Error::TimeStep { dt, limit, reason } => {
+                        Error::TimeStep { dt, limit, reason: format!("early step: {reason}") }
+                    }
+                    e => e,
+                })?;
+                // (the notes are dt-independent: once is enough)
+                warnings.extend(w.into_iter().skip(early.notes.len()).map(|w| format!("early step: {w}")));
+            }
             recommended_dt = Some(report.recommended_dt);
         }
         let mut particles = c.particles;
@@ -259,6 +316,7 @@ impl<F: ForceSet, I: SphereIntegrator> Scene<F, I> {
             self.integrator,
             crate::sim::Settings {
                 dt: c.dt,
+                early: c.early,
                 seed: c.seed,
                 pool,
                 max_overlap_ratio: c.max_overlap_ratio,

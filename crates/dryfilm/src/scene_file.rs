@@ -83,7 +83,10 @@ impl Scene<FilmForces, AnyIntegrator> {
             .start_checks(false)
             .check_dt(scenes::advisor_input(file)?, DtPolicy::Error)
             .interface(file.interface_law()?);
-        Ok(s)
+        Ok(match file.early_dt() {
+            Some((dt, above)) => s.early_dt(dt, above).check_early_dt(scenes::early_advisor_input(file)?),
+            None => s,
+        })
     }
 }
 

@@ -137,7 +137,7 @@ fn recommended(mut s: SceneFile, name: &str, what: &str) -> SceneFile {
     s.name = name.into();
     s.description = format!("{what} with rotational drag, BAOAB at dt = {RECOMMENDED_DT_NS} ns");
     s.forces.drag.rotational = true;
-    s.integrator = sf::IntegratorSection { scheme: sf::SchemeName::Baoab, dt_ns: RECOMMENDED_DT_NS };
+    s.integrator = sf::IntegratorSection { scheme: sf::SchemeName::Baoab, dt_ns: RECOMMENDED_DT_NS, ..sf::IntegratorSection::default() };
     s.output.directory = format!("output/{name}");
     s
 }
@@ -346,6 +346,19 @@ pub fn advisor_input(scene: &SceneFile) -> Result<AdvisorInput> {
     })
 }
 
+/// The time-step advisor's view of the early phase of `scene`'s step
+/// schedule (`integrator.early_dt_ns`, used while h/d is above
+/// `integrator.early_above_h_over_d`): [`advisor_input`] (the capillary
+/// load 2πγr, carried by the spheres the falling interface sweeps down)
+/// with isolated contacts, network factor χ = 1: the spheres are suspended
+/// (volume fraction ≈ 0.2 in the paper's film) and no chain of loaded
+/// contacts has formed on the substrate yet. χ = 2 (the chain) is the
+/// late step's check; the jammed packing of docs/accuracy.md, whose
+/// measured limit lies below the χ = 1 threshold, is a late state.
+pub fn early_advisor_input(scene: &SceneFile) -> Result<AdvisorInput> {
+    Ok(AdvisorInput { network_factor: 1.0, ..advisor_input(scene)? })
+}
+
 /// Builds the simulation of `scene` (validated first): particles, box,
 /// interface, every switched-on force, integrator, dt, noise seed
 /// (`run.seed`) and threads (`run.threads`). The time-step advisor checks
@@ -415,6 +428,40 @@ impl StopRule {
     #[must_use]
     pub fn end_step(&self, dt: f64) -> Option<u64> {
         self.end_time.map(|t| if dt > 0.0 { (t / dt - 0.5).ceil().max(0.0) as u64 } else { 0 })
+    }
+
+    /// As [`end_step`](Self::end_step) with `scene`'s step schedule: its
+    /// early step (`integrator.early_dt_ns`) up to the switch, found from
+    /// the interface law (a film thinning monotonically), then its dt; for
+    /// progress estimates. `None` without an end time.
+    #[must_use]
+    pub fn end_step_of(&self, scene: &SceneFile) -> Option<u64> {
+        let (t_end, dt) = (self.end_time?, scene.dt());
+        let (Some((dte, x)), Ok(law)) = (scene.early_dt(), scene.interface_law()) else {
+            return self.end_step(dt);
+        };
+        let d = scene.diameter();
+        // after step k the time is k·dte while the early step lasts
+        let above = |k: u64| law.height(k as f64 * dte) / d > x;
+        let all_early = self.end_step(dte)?;
+        if !above(0) {
+            return self.end_step(dt);
+        }
+        if above(all_early) {
+            return Some(all_early);
+        }
+        // the first step after which h/d ≤ x: above(lo), !above(hi)
+        let (mut lo, mut hi) = (0, all_early);
+        while hi - lo > 1 {
+            let m = lo + (hi - lo) / 2;
+            if above(m) {
+                lo = m;
+            } else {
+                hi = m;
+            }
+        }
+        let t_switch = hi as f64 * dte;
+        Some(hi + ((t_end - t_switch) / dt - 0.5).ceil().max(0.0) as u64)
     }
 }
 
@@ -522,6 +569,138 @@ mod tests {
         assert_eq!(laws(&s).unwrap().lateral.unwrap().rebuild_threshold(), 0.0);
         s.forces.capillary.lateral_rebuild_threshold = -1.0;
         assert!(laws(&s).is_err());
+    }
+
+    /// The reduced monolayer with BAOAB at 0.01 ns.
+    fn baoab(mut s: SceneFile) -> SceneFile {
+        s.integrator.scheme = sf::SchemeName::Baoab;
+        s.integrator.dt_ns = 0.01;
+        s
+    }
+
+    fn state_bits(sim: &FilmSim) -> Vec<u64> {
+        let p = sim.particles();
+        let v = p.pos().iter().chain(p.vel()).chain(p.omega()).flat_map(|v| [v.x, v.y, v.z]);
+        v.chain([sim.time(), sim.dt()]).map(f64::to_bits).collect()
+    }
+
+    #[test]
+    fn early_step_switches_at_its_h_over_d_and_resumes_bit_identically() {
+        // h(t) = h0 − v t (150 nm, 10 mm/s); the threshold sits half a step
+        // between two early steps, so rounding cannot move the switch
+        let (h0, v, x) = (150e-9, 0.01, 2.989998);
+        let (dte, dt, t_end) = (2e-11, 1e-11, 1e-7);
+        let mut s = baoab(small(SceneFile::paper_monolayer()));
+        s.integrator.early_dt_ns = Some(0.02);
+        s.integrator.early_above_h_over_d = Some(x);
+        s.run.end_time_us = Some(0.1);
+        let d = s.diameter();
+        assert!((d / 50e-9 - 1.0).abs() < 1e-15);
+        // the closed form: after early step k the time is k·dte, so the
+        // switch follows step k_s = ⌈(h0 − x d)/(v dte)⌉; then j steps of dt
+        // to the step closest to t_end
+        let k_s = ((h0 - x * d) / (v * dte)).ceil() as u64;
+        let j = ((t_end - k_s as f64 * dte) / dt - 0.5).ceil() as u64;
+        assert_eq!((k_s, j), (2501, 4998));
+        let stop = StopRule::of(&s);
+        assert_eq!(stop.end_step_of(&s), Some(k_s + j));
+        let mut sim = build(&s).unwrap();
+        assert!((sim.dt() / dte - 1.0).abs() < 1e-15);
+        let mut switched_at = None;
+        let mut checkpoints = Vec::new();
+        while !stop.reached(sim.time(), sim.dt(), sim.h_over_d()) {
+            let before = sim.h_over_d();
+            sim.step().unwrap();
+            let n = sim.step_count();
+            if switched_at.is_none() && (sim.dt() / dt - 1.0).abs() < 1e-15 {
+                switched_at = Some(n);
+                assert!(before > x && sim.h_over_d() <= x, "h/d {before} -> {} at step {n}", sim.h_over_d());
+                assert_eq!(sim.dt_epoch(), (n, sim.time()));
+            }
+            if n + 10 == k_s || n == k_s + 10 {
+                checkpoints.push(sim.checkpoint());
+            }
+        }
+        assert_eq!(switched_at, Some(k_s));
+        assert_eq!(sim.step_count(), k_s + j);
+        let t_closed = k_s as f64 * dte + j as f64 * dt;
+        assert!((sim.time() - t_closed).abs() < 1e-12 * t_closed, "{} vs {t_closed}", sim.time());
+        // the checkpoint after the switch carries its epoch
+        assert!(!checkpoints[0].extra.contains_key(crate::sim::DT_EPOCH_KEY));
+        assert!(checkpoints[1].extra.contains_key(crate::sim::DT_EPOCH_KEY));
+        // a restart from before and from after the switch ends bit-identically
+        for c in &checkpoints {
+            let mut r = restore(&s, c).unwrap();
+            while !stop.reached(r.time(), r.dt(), r.h_over_d()) {
+                r.step().unwrap();
+            }
+            assert_eq!(r.step_count(), sim.step_count());
+            assert_eq!(state_bits(&r), state_bits(&sim), "restart from step {}", c.step);
+        }
+    }
+
+    #[test]
+    fn without_a_schedule_time_is_step_times_dt_and_an_inactive_one_changes_nothing() {
+        let s = baoab(small(SceneFile::paper_monolayer()));
+        let mut a = build(&s).unwrap();
+        a.run_steps(300).unwrap();
+        // the time of a run without dt change, bit for bit the n·dt of before
+        assert_eq!(a.time().to_bits(), (300.0 * s.dt()).to_bits());
+        assert_eq!(a.dt_epoch(), (0, 0.0));
+        // a threshold above the starting h/d = 3: the early step never runs
+        let mut s2 = s.clone();
+        s2.integrator.early_dt_ns = Some(0.02);
+        s2.integrator.early_above_h_over_d = Some(4.0);
+        let mut b = build(&s2).unwrap();
+        b.run_steps(300).unwrap();
+        assert_eq!(state_bits(&a), state_bits(&b));
+        assert!(b.checkpoint().extra.is_empty());
+    }
+
+    #[test]
+    fn set_dt_recomputes_the_integrator_coefficients() {
+        // BAOAB caches exp(−γ dt) per sphere: a run switched to 0.02 ns at
+        // step 0 must be the run built at 0.02 ns, bit for bit
+        let s = baoab(small(SceneFile::paper_monolayer()));
+        let mut s2 = s.clone();
+        s2.integrator.dt_ns = 0.02;
+        let mut a = build(&s).unwrap();
+        a.set_dt(s2.dt()).unwrap();
+        let mut b = build(&s2).unwrap();
+        a.run_steps(200).unwrap();
+        b.run_steps(200).unwrap();
+        assert_eq!(state_bits(&a), state_bits(&b));
+        assert!(a.set_dt(-1.0).is_err() && a.set_dt(f64::NAN).is_err());
+    }
+
+    #[test]
+    fn the_advisor_checks_the_early_step() {
+        let mut s = baoab(small(SceneFile::paper_monolayer()));
+        // BAOAB's stability limit of one Hertz contact under 2πγr is
+        // 2/ω_n = 0.052 ns without damping; with e = 0.5 and isolated
+        // contacts (χ = 1, the early phase) the advisor puts it at
+        // 0.0419 ns, with a chain of contacts (χ = 2, the late step) at
+        // 0.0270 ns: ω ∝ √χ
+        s.integrator.early_dt_ns = Some(0.045);
+        s.integrator.early_above_h_over_d = Some(1.2);
+        match build(&s) {
+            Err(Error::TimeStep { dt, limit, reason }) => {
+                assert!((dt / 4.5e-11 - 1.0).abs() < 1e-12, "{dt}");
+                assert!(reason.starts_with("early step"), "{reason}");
+                // the isolated contact's limit, not the chain's
+                assert!(limit > 0.027e-9 * 2f64.sqrt() * 0.99 && limit < 4.5e-11, "{limit}");
+            }
+            Err(e) => panic!("expected a TimeStep error, got {e}"),
+            Ok(_) => panic!("expected a TimeStep error, the build passed"),
+        }
+        // 0.04 ns passes the early check, and as the late step it would not
+        s.integrator.early_dt_ns = Some(0.04);
+        let sim = build(&s).unwrap();
+        assert!(sim.warnings().iter().any(|w| w.starts_with("early step: ")));
+        s.integrator.early_dt_ns = None;
+        s.integrator.early_above_h_over_d = None;
+        s.integrator.dt_ns = 0.04;
+        assert!(matches!(build(&s), Err(Error::TimeStep { .. })));
     }
 
     #[test]

@@ -37,6 +37,33 @@ use dryfilm_integrate::{SphereIntegrator, SphereStep};
 use dryfilm_io::CheckpointFile;
 use std::sync::Arc;
 
+/// Key of [`Checkpoint::extra`] that holds the dt epoch (step, time) of a
+/// run whose dt changed ([`Simulation::set_dt`], [`Scene::early_dt`]): 16
+/// bytes, the step (u64) and the time (f64 bits), little-endian.
+pub const DT_EPOCH_KEY: &str = "dt_epoch";
+
+fn encode_epoch((step, time): (u64, f64)) -> Vec<u8> {
+    let mut b = step.to_le_bytes().to_vec();
+    b.extend_from_slice(&time.to_bits().to_le_bytes());
+    b
+}
+
+/// The epoch stored under [`DT_EPOCH_KEY`]; errors when it is not 16
+/// bytes, its time is not finite or it lies after the checkpoint.
+fn decode_epoch(b: &[u8], step: u64, time: f64) -> Result<(u64, f64)> {
+    let bad = |why: String| Error::malformed("checkpoint", format!("extra `{DT_EPOCH_KEY}`: {why}"));
+    let (s, t) = match (b.get(0..8), b.get(8..16)) {
+        (Some(s), Some(t)) if b.len() == 16 => (s, t),
+        _ => return Err(bad(format!("{} bytes, need 16 (step u64, time f64)", b.len()))),
+    };
+    let s = u64::from_le_bytes(s.try_into().map_err(|_| bad("step".into()))?);
+    let t = f64::from_bits(u64::from_le_bytes(t.try_into().map_err(|_| bad("time".into()))?));
+    if !t.is_finite() || s > step || t > time {
+        return Err(bad(format!("epoch (step {s}, time {t:e} s) is not finite or lies after the checkpoint (step {step}, time {time:e} s)")));
+    }
+    Ok((s, t))
+}
+
 /// Storage is sorted by cell every this many steps (and at the start).
 pub const SORT_EVERY_STEPS: u64 = 1000;
 /// Spheres per task of the parallel sphere pass.
@@ -112,6 +139,8 @@ pub struct RunSummary {
 /// Settings the builder hands to the engine.
 pub(crate) struct Settings {
     pub(crate) dt: f64,
+    /// The early step and the h/d above which it is used, `(dt [s], h/d [-])`.
+    pub(crate) early: Option<(f64, f64)>,
     pub(crate) seed: u64,
     pub(crate) pool: Option<Arc<rayon::ThreadPool>>,
     pub(crate) max_overlap_ratio: f64,
@@ -129,6 +158,12 @@ pub struct Simulation<F: ForceSet, I: SphereIntegrator> {
     laws: F,
     integrator: I,
     dt: f64,
+    /// The phase schedule `(h/d [-], late dt [s])`: once a step ends at
+    /// h/d ≤ the first, the step is the second ([`Scene::early_dt`]).
+    dt_switch: Option<(f64, f64)>,
+    /// `(step, time [s])` at which the current dt took over: the time after
+    /// step n is `time + (n − step)·dt` (`(0, 0)`: n·dt, bit for bit).
+    dt_epoch: (u64, f64),
     seed: u64,
     pool: Option<Arc<rayon::ThreadPool>>,
     max_overlap_ratio: f64,
@@ -374,6 +409,8 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
             laws,
             integrator,
             dt: s.dt,
+            dt_switch: s.early.map(|(_, x)| (x, s.dt)),
+            dt_epoch: (0, 0.0),
             seed: s.seed,
             pool: s.pool,
             max_overlap_ratio: s.max_overlap_ratio,
@@ -396,6 +433,12 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
             recommended_dt: s.recommended_dt,
             many_grid: None,
         };
+        // The early step while the film starts thicker than its threshold.
+        if let Some((dt, x)) = s.early {
+            if sim.h_over_d() > x {
+                sim.dt = dt;
+            }
+        }
         // Forces of the initial state; histories do not advance (dt = 0).
         sim.with_pool(|s| s.evaluate(None, true, 0.0))?;
         Ok(sim)
@@ -417,9 +460,28 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
     pub fn time(&self) -> f64 {
         self.time
     }
-    /// Time step \[s\].
+    /// Time step \[s\] of the next step (with [`Scene::early_dt`]: the
+    /// early step until the switch, the scene's dt after).
     pub fn dt(&self) -> f64 {
         self.dt
+    }
+    /// Changes the time step to `dt` \[s\] (≥ 0, finite) from the next step
+    /// on: the integrator's dt-dependent coefficients of every sphere are
+    /// recomputed and the simulated time runs on from now (it is not
+    /// recomputed as step·dt). The time-step advisor does not check it. It
+    /// replaces a phase schedule ([`Scene::early_dt`]) of this simulation;
+    /// a simulation built again from its scene and restored has the
+    /// scene's schedule again, and keeps the checkpoint's dt.
+    pub fn set_dt(&mut self, dt: f64) -> Result<()> {
+        dryfilm_core::error::check_non_negative("dt [s]", dt)?;
+        self.dt_switch = None;
+        self.change_dt(dt);
+        Ok(())
+    }
+    /// The step count and time \[s\] at which the current dt took over
+    /// (`(0, 0.0)` when it has been the step since the start).
+    pub fn dt_epoch(&self) -> (u64, f64) {
+        self.dt_epoch
     }
     /// The noise seed.
     pub fn seed(&self) -> u64 {
@@ -506,6 +568,9 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
         c.diameter = self.diameter;
         c.forces = self.force.clone();
         c.torques = self.torque.clone();
+        if self.dt_epoch != (0, 0.0) {
+            c.extra.insert(DT_EPOCH_KEY.to_string(), encode_epoch(self.dt_epoch));
+        }
         c
     }
 
@@ -550,11 +615,16 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
                 ),
             ));
         }
+        let dt_epoch = match c.extra.get(DT_EPOCH_KEY) {
+            None => (0, 0.0),
+            Some(b) => decode_epoch(b, c.step, c.time)?,
+        };
         self.laws.many_laws_mut().invalidate();
         self.particles = c.particles.clone();
         self.step = c.step;
         self.time = c.time;
         self.dt = c.dt;
+        self.dt_epoch = dt_epoch;
         self.seed = c.seed;
         self.diameter = c.diameter;
         self.wall_history = c.wall_histories.clone();
@@ -627,9 +697,9 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
 
     /// Runs until the simulated time reaches `t` \[s\].
     pub fn run_to_time(&mut self, t: f64) -> Result<RunSummary> {
-        // Stop at the step whose time is closest to t from below or on it.
-        let dt = self.dt;
-        self.run_until(move |f| f.time + 0.5 * dt >= t || dt == 0.0)
+        // Stop at the step whose time is closest to t from below or on it
+        // (with the dt of the next step: a schedule may change it).
+        self.run_until(move |f| f.time + 0.5 * f.dt >= t || f.dt == 0.0)
     }
 
     /// Runs until `stop(frame)` is true (checked before every step). Observers
@@ -707,12 +777,32 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
     fn step_inner(&mut self) -> Result<()> {
         let n_step = self.step;
         self.step += 1;
-        self.time = self.step as f64 * self.dt;
+        // n·dt exactly while dt_epoch is (0, 0) (no dt change yet)
+        self.time = self.dt_epoch.1 + (self.step - self.dt_epoch.0) as f64 * self.dt;
         self.evaluate(Some((dryfilm_integrate::noise::seed_key(self.seed), n_step)), false, self.dt)?;
         if self.integrator.has_finish() {
             self.finish_pass();
         }
-        self.check_stability()
+        self.check_stability()?;
+        if let Some((x, late)) = self.dt_switch {
+            if self.dt.to_bits() != late.to_bits() && self.h_over_d() <= x {
+                self.change_dt(late);
+            }
+        }
+        Ok(())
+    }
+
+    /// The step becomes `dt` \[s\] from now: a new dt epoch, every sphere's
+    /// integrator coefficients for its current tag.
+    fn change_dt(&mut self, dt: f64) {
+        self.dt_epoch = (self.step, self.time);
+        self.dt = dt;
+        let p = &self.particles;
+        let l = *self.integrator.langevin();
+        for k in 0..p.len() {
+            let f = l.friction(p.radius()[k], self.tags[k].is_dry());
+            self.coeff[k] = self.integrator.coefficients(p.mass()[k], p.inertia()[k], f, dt);
+        }
     }
 
     /// The integrator's phase 2 for every sphere.

@@ -631,13 +631,25 @@ impl SchemeName {
 pub struct IntegratorSection {
     /// Scheme (default `baoab`; the paper used `explicit-euler`).
     pub scheme: SchemeName,
-    /// Time step \[ns\], > 0 (default 0.01, the paper).
+    /// Time step \[ns\], > 0 (default 0.01, the paper). With the early
+    /// step below, the step once h/d has fallen to `early_above_h_over_d`.
     pub dt_ns: f64,
+    /// Early time step \[ns\] (optional, in the range of `dt_ns`): the step
+    /// while the film is thicker than `early_above_h_over_d` diameters (the
+    /// spheres submerged, few contacts loaded), then `dt_ns` to the end.
+    /// Absent (the default): `dt_ns` throughout. Give both keys or neither.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub early_dt_ns: Option<f64>,
+    /// Film thickness ratio h/d \[-\] (optional, > 0) above which
+    /// `early_dt_ns` is the step; the step switches to `dt_ns` after the
+    /// first step that ends with h/d ≤ this value, and stays there.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub early_above_h_over_d: Option<f64>,
 }
 
 impl Default for IntegratorSection {
     fn default() -> Self {
-        Self { scheme: SchemeName::Baoab, dt_ns: 0.01 }
+        Self { scheme: SchemeName::Baoab, dt_ns: 0.01, early_dt_ns: None, early_above_h_over_d: None }
     }
 }
 
@@ -864,10 +876,26 @@ impl SceneFile {
         }
     }
 
-    /// Time step \[s\].
+    /// Time step \[s\] (with an early step: the step after the switch).
     #[must_use]
     pub fn dt(&self) -> f64 {
         ns(self.integrator.dt_ns)
+    }
+
+    /// The early step and its h/d threshold, `(dt [s], h/d [-])`, when both
+    /// `integrator.early_dt_ns` and `integrator.early_above_h_over_d` are given.
+    #[must_use]
+    pub fn early_dt(&self) -> Option<(f64, f64)> {
+        match (self.integrator.early_dt_ns, self.integrator.early_above_h_over_d) {
+            (Some(dt), Some(x)) => Some((ns(dt), x)),
+            _ => None,
+        }
+    }
+
+    /// The largest step of the run \[ns\]: `dt_ns`, or the early step when larger.
+    #[must_use]
+    pub fn max_dt_ns(&self) -> f64 {
+        self.integrator.early_dt_ns.map_or(self.integrator.dt_ns, |e| e.max(self.integrator.dt_ns))
     }
 
     /// End time \[s\], when given.

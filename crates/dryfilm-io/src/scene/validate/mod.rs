@@ -248,7 +248,7 @@ impl SceneFile {
         self.check_materials(&mut c);
         self.check_solvent(&mut c);
         self.check_forces(&mut c);
-        let dt_ok = c.closed("integrator.dt_ns", self.integrator.dt_ns, DT_NS.0, DT_NS.1, "in [1e-9, 1000] ns");
+        let dt_ok = self.check_integrator(&mut c);
         let h0 = self.check_interface(&mut c, spheres, dt_ok);
         self.check_run(&mut c, spheres, dt_ok, h0);
         self.check_output(&mut c, spheres, dt_ok);
@@ -260,6 +260,34 @@ impl SceneFile {
     /// `InvalidParameter` for a value out of range).
     pub fn validate(&self) -> Result<()> {
         self.check().into_result().map(|_| ())
+    }
+
+    /// `integrator.dt_ns` and the optional early step; true when every step is valid.
+    fn check_integrator(&self, c: &mut Ck) -> bool {
+        let i = &self.integrator;
+        let range = "in [1e-9, 1000] ns";
+        let mut ok = c.closed("integrator.dt_ns", i.dt_ns, DT_NS.0, DT_NS.1, range);
+        if let Some(e) = i.early_dt_ns {
+            ok &= c.closed("integrator.early_dt_ns", e, DT_NS.0, DT_NS.1, range);
+        }
+        if let Some(x) = i.early_above_h_over_d {
+            // h/d of an initial film is at most MAX_FILM_NM / (2 RADIUS_NM.0) = 1e6
+            c.open_closed("integrator.early_above_h_over_d", x, 0.0, 1e6, "in (0, 1e6] (a film thickness ratio h/d)");
+        }
+        match (i.early_dt_ns, i.early_above_h_over_d) {
+            (Some(_), None) => c.err(
+                "integrator.early_above_h_over_d",
+                "invalid `integrator.early_dt_ns` without `integrator.early_above_h_over_d`: the early step needs \
+                 the h/d above which it is used (give both keys, or neither)",
+            ),
+            (None, Some(_)) => c.err(
+                "integrator.early_dt_ns",
+                "invalid `integrator.early_above_h_over_d` without `integrator.early_dt_ns`: give the early step \
+                 [ns] too (both keys, or neither)",
+            ),
+            _ => {}
+        }
+        ok
     }
 
     fn check_top(&self, c: &mut Ck) {

@@ -9,7 +9,9 @@ impl SceneFile {
     /// Checks the interface law; returns h(0) \[nm\] when valid.
     pub(super) fn check_interface(&self, c: &mut Ck, spheres: Option<Spheres>, dt_ok: bool) -> Option<f64> {
         let i = &self.interface;
-        let dt_ns = self.integrator.dt_ns;
+        // the largest step moves the interface furthest (the early one when larger)
+        let dt_ns = self.max_dt_ns();
+        let dt_key = if dt_ns > self.integrator.dt_ns { "integrator.early_dt_ns" } else { "integrator.dt_ns" };
         // Largest interface speed [nm/ns = m/s] and h(0) [nm].
         let (h0, speed) = match (&i.constant_rate, &i.tabulated) {
             (Some(_), Some(_)) => {
@@ -116,7 +118,7 @@ impl SceneFile {
                     c.err(
                         field,
                         format!(
-                            "invalid `{field}` with `integrator.dt_ns` = {}: the interface moves {} nm in one step, \
+                            "invalid `{field}` with `{dt_key}` = {}: the interface moves {} nm in one step, \
                              more than 0.1 of the smallest radius ({} nm); the capture by the interface would not be \
                              resolved: slow the interface or shorten dt",
                             fmt_f64(dt_ns),

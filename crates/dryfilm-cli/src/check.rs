@@ -163,7 +163,10 @@ pub fn check(scene: &SceneFile, opts: &CheckOptions) -> CheckReport {
                     }
                     Err(e) => d.push(Issue::error(
                         key,
-                        format!("invalid parameter `{key}` = {}: {e}", scene.integrator.early_dt_ns.unwrap_or(f64::NAN)),
+                        format!(
+                            "invalid parameter `{key}` = {}: {e}",
+                            scene.integrator.early_dt_ns.unwrap_or(f64::NAN)
+                        ),
                     )),
                 }
             }

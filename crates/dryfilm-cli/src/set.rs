@@ -426,6 +426,11 @@ mod tests {
         apply(&mut t, "solvent.temperature=300K").unwrap();
         apply(&mut t, "integrator.scheme=baoab").unwrap();
         apply(&mut t, "run.stop_at=0.5").unwrap();
+        // the optional early step: absent from the table, set with its unit
+        apply(&mut t, "integrator.early_dt=40ps").unwrap();
+        apply(&mut t, "integrator.early_above_h_over_d=1.2").unwrap();
+        assert!((get(&t, "integrator.early_dt_ns").as_float().unwrap() - 0.04).abs() < 1e-15);
+        assert_eq!(get(&t, "integrator.early_above_h_over_d").as_float(), Some(1.2));
         assert_eq!(get(&t, "run.end_time_us").as_float(), Some(2.0));
         assert!((get(&t, "box.lx_nm").as_float().unwrap() - 500.0).abs() < 1e-9);
         assert_eq!(get(&t, "box.ly_nm").as_float(), Some(600.0));
@@ -437,6 +442,8 @@ mod tests {
         s.validate().unwrap();
         assert_eq!(s.integrator.scheme.as_str(), "baoab");
         assert_eq!(s.run.stop_at_h_over_d, Some(0.5));
+        assert_eq!(s.integrator.early_above_h_over_d, Some(1.2));
+        assert!((s.integrator.early_dt_ns.unwrap() - 0.04).abs() < 1e-15);
     }
 
     #[test]
@@ -450,6 +457,8 @@ mod tests {
         );
         assert_eq!(schema_paths(&t, "particles.coverage").unwrap(), ["particles.coverage"]);
         assert_eq!(schema_paths(&t, "run.seed").unwrap(), ["run.seed"]);
+        assert_eq!(schema_paths(&t, "integrator.early_dt").unwrap(), ["integrator.early_dt_ns"]);
+        assert_eq!(schema_paths(&t, "integrator.early_above_h_over_d").unwrap(), ["integrator.early_above_h_over_d"]);
         assert!(schema_paths(&t, "box.heigth").is_err());
         assert!(schema_paths(&t, "nosection.x").is_err());
     }

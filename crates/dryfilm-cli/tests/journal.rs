@@ -212,3 +212,65 @@ fn a_full_disk_stops_the_run_with_its_checkpoint_intact_and_resume_completes_it(
     assert_same_as_reference(&copy);
     std::fs::remove_dir_all(&base).unwrap();
 }
+
+/// The scene above with BAOAB and a phase step schedule: 0.02 ns while
+/// h/d > 2.979998, then 0.01 ns. The film h = 150 nm − 10 mm/s · t
+/// crosses the threshold at t_s = (150 − 2.979998 · 50) nm / 10 mm/s =
+/// 100.004 ns, half-way between the early steps 5000 and 5001; so
+/// (closed form) the switch follows step k_s = ⌈t_s / 0.02 ns⌉ = 5001 and
+/// the end at 0.2 µs is k_s + ⌈(0.2 µs − k_s · 0.02 ns) / 0.01 ns − ½⌉ =
+/// 5001 + 9998 steps.
+const SCHEDULE: [&str; 6] = [
+    "--set",
+    "integrator.scheme=baoab",
+    "--set",
+    "integrator.early_dt=0.02ns",
+    "--set",
+    "integrator.early_above_h_over_d=2.979998",
+];
+const SCHEDULE_SWITCH: u64 = 5001;
+const SCHEDULE_END: u64 = 5001 + 9998;
+
+fn schedule_args(dir: &Path) -> Vec<String> {
+    let mut a = run_args(dir);
+    a.extend(SCHEDULE.iter().map(|s| s.to_string()));
+    a
+}
+
+#[test]
+fn a_step_schedule_survives_two_kills_either_side_of_its_switch() {
+    let r = tmp("schedule-reference");
+    let o = output(&schedule_args(&r));
+    assert!(o.status.success(), "reference run failed: {}", String::from_utf8_lossy(&o.stderr));
+    let ca = FilmCheckpoint::read(r.join("checkpoint.bin")).unwrap();
+    assert_eq!(ca.step, SCHEDULE_END);
+    assert!((ca.dt / 1e-11 - 1.0).abs() < 1e-12, "the step after the switch: {}", ca.dt);
+    assert!((ca.time / 2e-7 - 1.0).abs() < 1e-12, "t = {}", ca.time);
+    let epoch = ca.extra.get("dt_epoch").expect("the checkpoint keeps the switch");
+    assert_eq!(u64::from_le_bytes(epoch[..8].try_into().unwrap()), SCHEDULE_SWITCH);
+    // killed before the switch …
+    let dir = tmp("schedule-kill");
+    let mut child = spawn(&schedule_args(&dir));
+    assert!(wait_for_checkpoint(&mut child, &dir, 2000), "no checkpoint appeared before the run ended");
+    child.kill().unwrap();
+    assert!(!child.wait().unwrap().success(), "the run ended before the kill; the test needs a longer run");
+    let c = FilmCheckpoint::read(dir.join("checkpoint.bin")).unwrap();
+    assert!(c.step < SCHEDULE_SWITCH && (c.dt / 2e-11 - 1.0).abs() < 1e-12, "step {} dt {}", c.step, c.dt);
+    // … and its resume killed after it
+    let mut child = spawn(&["resume".into(), dir.display().to_string(), "-q".into()]);
+    assert!(wait_for_checkpoint(&mut child, &dir, SCHEDULE_SWITCH + 1000), "no checkpoint after the switch");
+    child.kill().unwrap();
+    let _ = child.wait();
+    let c = FilmCheckpoint::read(dir.join("checkpoint.bin")).unwrap();
+    if c.step < SCHEDULE_END {
+        assert!(c.step > SCHEDULE_SWITCH && (c.dt / 1e-11 - 1.0).abs() < 1e-12, "step {} dt {}", c.step, c.dt);
+        resume(&dir);
+    }
+    let cb = FilmCheckpoint::read(dir.join("checkpoint.bin")).unwrap();
+    assert_eq!(ca, cb, "the final checkpoints differ");
+    for f in ["checkpoint.bin", "trajectory.xyz", "trajectory.gsd", "timeseries.csv"] {
+        assert!(std::fs::read(r.join(f)).unwrap() == std::fs::read(dir.join(f)).unwrap(), "{f} differs");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    std::fs::remove_dir_all(&r).unwrap();
+}

@@ -137,7 +137,11 @@ fn recommended(mut s: SceneFile, name: &str, what: &str) -> SceneFile {
     s.name = name.into();
     s.description = format!("{what} with rotational drag, BAOAB at dt = {RECOMMENDED_DT_NS} ns");
     s.forces.drag.rotational = true;
-    s.integrator = sf::IntegratorSection { scheme: sf::SchemeName::Baoab, dt_ns: RECOMMENDED_DT_NS, ..sf::IntegratorSection::default() };
+    s.integrator = sf::IntegratorSection {
+        scheme: sf::SchemeName::Baoab,
+        dt_ns: RECOMMENDED_DT_NS,
+        ..sf::IntegratorSection::default()
+    };
     s.output.directory = format!("output/{name}");
     s
 }
@@ -676,11 +680,10 @@ mod tests {
     #[test]
     fn the_advisor_checks_the_early_step() {
         let mut s = baoab(small(SceneFile::paper_monolayer()));
-        // BAOAB's stability limit of one Hertz contact under 2πγr is
-        // 2/ω_n = 0.052 ns without damping; with e = 0.5 and isolated
-        // contacts (χ = 1, the early phase) the advisor puts it at
-        // 0.0419 ns, with a chain of contacts (χ = 2, the late step) at
-        // 0.0270 ns: ω ∝ √χ
+        // one Hertz contact under 2πγr: 2/ω_n = 0.052 ns undamped; BAOAB
+        // with the e = 0.5 dashpot is stable below 0.0419 ns for an
+        // isolated contact (χ = 1, the early phase), 0.0270 ns for the
+        // chain (χ = 2: twice the stiffness and damping, the late step)
         s.integrator.early_dt_ns = Some(0.045);
         s.integrator.early_above_h_over_d = Some(1.2);
         match build(&s) {

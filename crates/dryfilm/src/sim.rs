@@ -59,7 +59,9 @@ fn decode_epoch(b: &[u8], step: u64, time: f64) -> Result<(u64, f64)> {
     let s = u64::from_le_bytes(s.try_into().map_err(|_| bad("step".into()))?);
     let t = f64::from_bits(u64::from_le_bytes(t.try_into().map_err(|_| bad("time".into()))?));
     if !t.is_finite() || s > step || t > time {
-        return Err(bad(format!("epoch (step {s}, time {t:e} s) is not finite or lies after the checkpoint (step {step}, time {time:e} s)")));
+        return Err(bad(format!(
+            "epoch (step {s}, time {t:e} s) is not finite or lies after the checkpoint (step {step}, time {time:e} s)"
+        )));
     }
     Ok((s, t))
 }

@@ -43,7 +43,11 @@ impl SceneFile {
             materials: MaterialsSection::default(),
             solvent: SolventSection::default(),
             forces: ForcesSection::default(),
-            integrator: IntegratorSection { scheme: SchemeName::ExplicitEuler, dt_ns: 0.01, ..IntegratorSection::default() },
+            integrator: IntegratorSection {
+                scheme: SchemeName::ExplicitEuler,
+                dt_ns: 0.01,
+                ..IntegratorSection::default()
+            },
             interface: InterfaceSection {
                 constant_rate: Some(ConstantRate { h0_nm: 150.0, rate_mm_per_s: 10.0 }),
                 tabulated: None,

@@ -79,6 +79,12 @@ pub type FilmCheckpoint = Checkpoint<<FilmPair as PairForce>::History, <FilmWall
 /// (the final state depends chaotically on the trajectory) is larger than
 /// any dt effect. 0.02 ns is half BAOAB's contact stability limit
 /// (0.0433 ns). A finer verdict needs more seeds and the full box.
+///
+/// A phase schedule (`integrator.early_dt_ns` = 0.04 above
+/// `integrator.early_above_h_over_d` = 1.2, then this step) costs 1.16×
+/// less (docs/studies.md, "A phase step schedule": 2.0× less than the
+/// paper's setting, short of the 3× that would make it the presets'
+/// setting), so the presets keep the fixed step.
 pub const RECOMMENDED_DT_NS: f64 = 0.02;
 
 /// A named scene.

@@ -159,7 +159,8 @@ impl<F, I> Scene<F, I> {
     /// [`check_dt`](Self::check_dt) the advisor checks this step too, under
     /// the same policy: against the input of
     /// [`check_early_dt`](Self::check_early_dt) when given, else against
-    /// the same limits as `dt`. Default: none (the scene's dt throughout).
+    /// the same limits as `dt`. Without an interface (h = ∞) the early
+    /// step is used throughout. Default: none (the scene's dt throughout).
     #[must_use]
     pub fn early_dt(mut self, dt: f64, above_h_over_d: f64) -> Self {
         self.common.early = Some((dt, above_h_over_d));

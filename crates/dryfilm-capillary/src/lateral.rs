@@ -363,6 +363,24 @@ impl Default for LateralCapillary {
 }
 
 impl LateralCapillary {
+    /// Whether the next evaluation at state `sys` will search afresh
+    /// (false: fewer than two spheres protrude, or the visibility list will
+    /// be reused), by the checks of [`accumulate`](Force::accumulate); an
+    /// `accumulate` that follows on the same state (same time, interface
+    /// height and particle storage) takes this answer instead of repeating
+    /// them. True when the state is invalid (the evaluation reports it).
+    pub fn will_search(&mut self, sys: &SystemView<'_>) -> bool {
+        self.announced = None;
+        let Ok(protruding) = self.prepare(sys) else {
+            return true; // accumulate reports the error
+        };
+        let reuse = protruding >= 2
+            && self.rebuild_threshold > 0.0
+            && self.cache.would_reuse(sys, &self.scratch.protr, self.max_list_age);
+        self.announced = Some(Announced { state: state_key(sys), protruding, reuse });
+        protruding >= 2 && !reuse
+    }
+
     /// The force with the given parameters, 1/L law, symmetric screening,
     /// maximum radius half the shorter box side, no visibility-list reuse
     /// (δ_β = 0: a fresh search at every evaluation).
@@ -873,21 +891,15 @@ impl Force for LateralCapillary {
         self.announced = None;
         Ok(())
     }
-    /// False when the next evaluation will not search: fewer than two
-    /// spheres protrude, or the visibility list will be reused (the checks
-    /// of [`accumulate`](Force::accumulate); an `accumulate` that follows on
-    /// the same state — same time, interface height and particle storage —
-    /// takes this answer instead of repeating them).
+    /// Always false: a fresh search runs on a grid of the protruding
+    /// spheres that the law builds itself, and of the engine's query it
+    /// reads only [`ring_width`](NeighbourQuery::ring_width), so the engine
+    /// need not build its grid of all spheres for this law. The call still
+    /// takes the next evaluation's decisions ([`will_search`](Self::will_search)),
+    /// which the `accumulate` that follows on the same state takes over.
     fn needs_query(&mut self, sys: &SystemView<'_>) -> bool {
-        self.announced = None;
-        let Ok(protruding) = self.prepare(sys) else {
-            return true; // accumulate reports the error
-        };
-        let reuse = protruding >= 2
-            && self.rebuild_threshold > 0.0
-            && self.cache.would_reuse(sys, &self.scratch.protr, self.max_list_age);
-        self.announced = Some(Announced { state: state_key(sys), protruding, reuse });
-        protruding >= 2 && !reuse
+        let _ = self.will_search(sys);
+        false
     }
     fn accumulate<Q: NeighbourQuery>(
         &mut self,

@@ -333,15 +333,21 @@ fn builder_errors_are_typed() {
     assert_eq!(reusing().rebuild_threshold(), RECOMMENDED_REBUILD_THRESHOLD);
 }
 
-/// `needs_query` announces exactly the evaluations that search: its answer
+/// `will_search` announces exactly the evaluations that search: its answer
 /// before each evaluation equals the `rebuilt` flag of that evaluation.
+/// `needs_query` takes the same decisions and asks the engine for no grid
+/// (the law searches its own).
 #[test]
-fn needs_query_announces_the_searches() {
+fn will_search_announces_the_searches() {
     let (mut p, d) = random_layer(120, 30.0 * R, R, R, 0.8, 7);
     let mut rng = Rng(3);
     let ask = |law: &mut LateralCapillary, p: &Particles| {
         let e = env(R);
-        law.needs_query(&SystemView { particles: p, domain: &d, env: &e })
+        let sys = SystemView { particles: p, domain: &d, env: &e };
+        let search = law.will_search(&sys);
+        assert!(!law.needs_query(&sys), "no engine grid");
+        assert_eq!(law.will_search(&sys), search, "needs_query took the same decision");
+        search
     };
     let mut law = reusing();
     let (mut searches, mut reuses) = (0, 0);

@@ -403,9 +403,11 @@ pub trait Force: Send + Sync {
     }
     /// Whether the next [`accumulate`](Self::accumulate) at state `sys`
     /// will query neighbours (default: true). A law that sometimes needs no
-    /// query (e.g. one serving the step from a cached list) returns false
-    /// then, and the engine may skip building its neighbour grid for the
-    /// step and pass a [`BruteForceQuery`] instead — still correct, only
+    /// query (e.g. one serving the step from a cached list, or one that
+    /// searches a structure of its own and reads only
+    /// [`NeighbourQuery::ring_width`]) returns false then, and the engine
+    /// may skip building its neighbour grid for the step and pass a
+    /// [`BruteForceQuery`] with the grid's ring width instead — still correct, only
     /// slower (O(N) per query), so a wrong `false` costs time, never
     /// results. Called right before `accumulate` on the same state.
     fn needs_query(&mut self, _sys: &SystemView<'_>) -> bool {

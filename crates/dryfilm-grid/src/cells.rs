@@ -116,6 +116,30 @@ impl Axis {
 }
 
 /// Number of cells at least `cs` wide that fit in `l` (≥ 1).
+/// Most cells a grid of `n` particles may have.
+fn cell_cap(n: usize) -> usize {
+    8 * n + 1024
+}
+
+/// The x and y axes of a grid with cells at least `cs` \[m\] wide and at
+/// most `cap` cells: x and y are coarsened together when the box would need
+/// more (larger cells are always valid).
+fn xy_axes(domain: &Domain, cs: f64, cap: usize) -> [Axis; 2] {
+    let mut ax = Axis::periodic(domain.lx(), cs, cap);
+    let mut ay = Axis::periodic(domain.ly(), cs, cap);
+    if ax.n as f64 * ay.n as f64 > cap as f64 {
+        let s = (cap as f64 / (ax.n as f64 * ay.n as f64)).sqrt();
+        ax = Axis::periodic_n(domain.lx(), ((ax.n as f64 * s).floor() as usize).max(1));
+        ay = Axis::periodic_n(domain.ly(), ((ay.n as f64 * s).floor() as usize).max(1));
+    }
+    [ax, ay]
+}
+
+/// Ring width of x–y axes: slightly less than the narrower cell width \[m\].
+fn ring_width_of(ax: &[Axis]) -> f64 {
+    ax[0].w.min(ax[1].w) * (1.0 - RING_SHRINK)
+}
+
 fn cells_for(l: f64, cs: f64) -> usize {
     let q = (l / cs).floor();
     if q >= 1.0 {
@@ -206,16 +230,8 @@ impl CellGrid {
             zmin = zmin.min(p.z);
             zmax = zmax.max(p.z);
         }
-        let cs = cell_size * (1.0 + CELL_INFLATE);
-        let cap = 8 * n + 1024;
-        let mut ax = Axis::periodic(domain.lx(), cs, cap);
-        let mut ay = Axis::periodic(domain.ly(), cs, cap);
-        if ax.n as f64 * ay.n as f64 > cap as f64 {
-            // coarsen x and y together (larger cells are always valid)
-            let s = (cap as f64 / (ax.n as f64 * ay.n as f64)).sqrt();
-            ax = Axis::periodic_n(domain.lx(), ((ax.n as f64 * s).floor() as usize).max(1));
-            ay = Axis::periodic_n(domain.ly(), ((ay.n as f64 * s).floor() as usize).max(1));
-        }
+        let (cs, cap) = (cell_size * (1.0 + CELL_INFLATE), cell_cap(n));
+        let [ax, ay] = xy_axes(domain, cs, cap);
         let zcap = (cap / (ax.n * ay.n)).max(1);
         let az = match domain.lz() {
             Some(lz) => Axis::periodic(lz, cs, zcap),
@@ -323,7 +339,23 @@ impl CellGrid {
     /// than the narrower of the x and y cell widths.
     #[must_use]
     pub fn ring_width(&self) -> f64 {
-        self.ax[0].w.min(self.ax[1].w) * (1.0 - RING_SHRINK)
+        ring_width_of(&self.ax)
+    }
+
+    /// The [`ring_width`](Self::ring_width) \[m\] a grid of `n` particles
+    /// in `domain` built with `cell_size` \[m\] would have, without building
+    /// it (the x–y cells depend only on these three). For a law that reads
+    /// only the ring width of the engine's query (the lateral capillary
+    /// force searches a grid of its own), so the engine can skip the build
+    /// and pass the same width. `None` when `cell_size` is not positive and
+    /// finite (where [`rebuild`](Self::rebuild) errs).
+    #[must_use]
+    pub fn ring_width_for(domain: &Domain, n: usize, cell_size: f64) -> Option<f64> {
+        if !(cell_size.is_finite() && cell_size > 0.0) {
+            return None;
+        }
+        let [ax, ay] = xy_axes(domain, cell_size * (1.0 + CELL_INFLATE), cell_cap(n));
+        Some(ring_width_of(&[ax, ay]))
     }
 
     /// A [`NeighbourQuery`] over these cells; `particles` and `domain` must be

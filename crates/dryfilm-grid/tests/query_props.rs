@@ -80,6 +80,26 @@ proptest! {
         }
     }
 
+    /// The ring width predicted without a build is the built grid's, bit
+    /// for bit (cells from many across down to one, coarsened grids
+    /// included), and no wider than its narrower x–y cell.
+    #[test]
+    fn ring_width_without_a_build_is_the_built_grids(s in scene()) {
+        let (c, cs) = s.build();
+        let grid = CellGrid::build(&c.particles, &c.domain, cs).unwrap();
+        let predicted = CellGrid::ring_width_for(&c.domain, s.n, cs);
+        prop_assert_eq!(predicted.map(f64::to_bits), Some(grid.ring_width().to_bits()));
+        let [wx, wy, _] = grid.cell_lengths();
+        prop_assert!(grid.ring_width() < wx.min(wy));
+        if cs <= s.l[0].min(s.l[1]) {
+            // a box that holds one cell of cs holds rings at least cs wide
+            prop_assert!(grid.ring_width() >= cs * (1.0 - 1e-6));
+        }
+        for bad in [0.0, -cs, f64::NAN, f64::INFINITY] {
+            prop_assert_eq!(CellGrid::ring_width_for(&c.domain, s.n, bad), None);
+        }
+    }
+
     /// Rings partition the other particles (each once, under its minimum
     /// image) and honour the documented distance bounds.
     #[test]

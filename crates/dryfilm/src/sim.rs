@@ -998,7 +998,8 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
         self.radial_list.add_to(&mut self.force);
         // Many-body laws see the neighbours through a cell grid, built only
         // when a law will query it this step (the lateral capillary force
-        // serving a step from its visibility list does not).
+        // never does: it searches a grid of its own and reads only the ring
+        // width, which is the one the grid would have).
         let many = self.laws.many_laws_mut();
         if many.active() && n > 0 {
             let ring = (2.0 * self.particles.max_radius()).max(many.query_radius(&self.particles));
@@ -1009,7 +1010,8 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
                 let q = grid.query(&self.particles, &self.domain);
                 many.accumulate(&sys, &q, &mut self.force, &mut self.torque)?;
             } else {
-                let q = BruteForceQuery { particles: &self.particles, domain: &self.domain, ring_width: ring };
+                let ring_width = CellGrid::ring_width_for(&self.domain, n, ring).unwrap_or(ring);
+                let q = BruteForceQuery { particles: &self.particles, domain: &self.domain, ring_width };
                 many.accumulate(&sys, &q, &mut self.force, &mut self.torque)?;
             }
         }

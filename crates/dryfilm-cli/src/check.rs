@@ -5,7 +5,7 @@
 
 use crate::rundir::{Plan, RunDir};
 use dryfilm::core::PairForce;
-use dryfilm::integrate::advisor::{advise_dyn, DtPolicy};
+use dryfilm::integrate::advisor::{advise_dyn, DtPolicy, TimeStepReport};
 use dryfilm::io::scene::{Diagnostics, Issue};
 use dryfilm::io::{xyz::format_frame, CheckpointFile, SceneFile, XyzOptions};
 use dryfilm::scenes::{self, FilmCheckpoint, FilmPair, FilmSim};
@@ -94,6 +94,21 @@ fn lib_issue(field: &str, e: &dryfilm::Error) -> Issue {
 /// without a probe.
 const TYPICAL_RATE: f64 = 1.4e6;
 
+/// The advisor report `r` on the step `dt` \[s\] of the scene key `key`
+/// (its value `key.1` in the key's unit): the warnings after the first
+/// `skip`, prefixed by `prefix`, and a refusal as an error of that key.
+fn push_dt_check(d: &mut Diagnostics, r: &TimeStepReport, dt: f64, key: (&str, f64), prefix: &str, skip: usize) {
+    let (field, value) = key;
+    match r.check(dt, DtPolicy::Error) {
+        Ok(w) => {
+            for m in w.into_iter().skip(skip) {
+                d.push(Issue::warning(field, format!("{prefix}{m}")));
+            }
+        }
+        Err(e) => d.push(Issue::error(field, format!("invalid parameter `{field}` = {value}: {e}"))),
+    }
+}
+
 /// Checks `scene`: its fields ([`SceneFile::check`]); when they are valid,
 /// the placement, the placed particles ([`dryfilm::validate::check_particles`]),
 /// the time-step advisor (a dt beyond a stability limit is an error) and
@@ -126,17 +141,7 @@ pub fn check(scene: &SceneFile, opts: &CheckOptions) -> CheckReport {
         (Ok(input), Ok(integ)) => match advise_dyn(&input, &integ) {
             Ok(r) => {
                 report.advisor = Some(r.to_string());
-                match r.check(scene.dt(), DtPolicy::Error) {
-                    Ok(w) => {
-                        for m in w {
-                            d.push(Issue::warning("integrator.dt_ns", m));
-                        }
-                    }
-                    Err(e) => d.push(Issue::error(
-                        "integrator.dt_ns",
-                        format!("invalid parameter `integrator.dt_ns` = {}: {e}", scene.integrator.dt_ns),
-                    )),
-                }
+                push_dt_check(&mut d, &r, scene.dt(), ("integrator.dt_ns", scene.integrator.dt_ns), "", 0);
             }
             Err(e) => d.push(lib_issue("integrator", &e)),
         },
@@ -154,21 +159,9 @@ pub fn check(scene: &SceneFile, opts: &CheckOptions) -> CheckReport {
                         scene.integrator.early_above_h_over_d.unwrap_or(f64::NAN)
                     ));
                 }
-                let key = "integrator.early_dt_ns";
-                match r.check(dt, DtPolicy::Error) {
-                    Ok(w) => {
-                        for m in w.into_iter().skip(r.notes.len()) {
-                            d.push(Issue::warning(key, format!("early step: {m}")));
-                        }
-                    }
-                    Err(e) => d.push(Issue::error(
-                        key,
-                        format!(
-                            "invalid parameter `{key}` = {}: {e}",
-                            scene.integrator.early_dt_ns.unwrap_or(f64::NAN)
-                        ),
-                    )),
-                }
+                // the report's notes were given with the scene's step above
+                let value = scene.integrator.early_dt_ns.unwrap_or(f64::NAN);
+                push_dt_check(&mut d, &r, dt, ("integrator.early_dt_ns", value), "early step: ", r.notes.len());
             }
             Err(e) => d.push(lib_issue("integrator", &e)),
         }

@@ -363,24 +363,6 @@ impl Default for LateralCapillary {
 }
 
 impl LateralCapillary {
-    /// Whether the next evaluation at state `sys` will search afresh
-    /// (false: fewer than two spheres protrude, or the visibility list will
-    /// be reused), by the checks of [`accumulate`](Force::accumulate); an
-    /// `accumulate` that follows on the same state (same time, interface
-    /// height and particle storage) takes this answer instead of repeating
-    /// them. True when the state is invalid (the evaluation reports it).
-    pub fn will_search(&mut self, sys: &SystemView<'_>) -> bool {
-        self.announced = None;
-        let Ok(protruding) = self.prepare(sys) else {
-            return true; // accumulate reports the error
-        };
-        let reuse = protruding >= 2
-            && self.rebuild_threshold > 0.0
-            && self.cache.would_reuse(sys, &self.scratch.protr, self.max_list_age);
-        self.announced = Some(Announced { state: state_key(sys), protruding, reuse });
-        protruding >= 2 && !reuse
-    }
-
     /// The force with the given parameters, 1/L law, symmetric screening,
     /// maximum radius half the shorter box side, no visibility-list reuse
     /// (δ_β = 0: a fresh search at every evaluation).
@@ -834,6 +816,24 @@ struct Saved {
 }
 
 impl LateralCapillary {
+    /// Whether the next evaluation at state `sys` will search afresh
+    /// (false: fewer than two spheres protrude, or the visibility list will
+    /// be reused), by the checks of [`accumulate`](Force::accumulate); an
+    /// `accumulate` that follows on the same state (same time, interface
+    /// height and particle storage) takes this answer instead of repeating
+    /// them. True when the state is invalid (the evaluation reports it).
+    pub fn will_search(&mut self, sys: &SystemView<'_>) -> bool {
+        self.announced = None;
+        let Ok(protruding) = self.prepare(sys) else {
+            return true; // accumulate reports the error
+        };
+        let reuse = protruding >= 2
+            && self.rebuild_threshold > 0.0
+            && self.cache.would_reuse(sys, &self.scratch.protr, self.max_list_age);
+        self.announced = Some(Announced { state: state_key(sys), protruding, reuse });
+        protruding >= 2 && !reuse
+    }
+
     /// Every setting the visibility list depends on, as text (f64 in Rust's
     /// shortest round-trip form): a saved list is taken over only by a law
     /// with the same settings.

@@ -246,8 +246,7 @@ fn a_step_schedule_survives_two_kills_either_side_of_its_switch() {
     assert_eq!(ca.step, SCHEDULE_END);
     assert!((ca.dt / 1e-11 - 1.0).abs() < 1e-12, "the step after the switch: {}", ca.dt);
     assert!((ca.time / 2e-7 - 1.0).abs() < 1e-12, "t = {}", ca.time);
-    let epoch = ca.extra.get("dt_epoch").expect("the checkpoint keeps the switch");
-    assert_eq!(u64::from_le_bytes(epoch[..8].try_into().unwrap()), SCHEDULE_SWITCH);
+    assert_eq!(ca.dt_epoch.0, SCHEDULE_SWITCH, "the checkpoint keeps the switch");
     // killed before the switch …
     let dir = tmp("schedule-kill");
     let mut child = spawn(&schedule_args(&dir));

@@ -202,6 +202,11 @@ pub struct Checkpoint<H, W> {
     /// empty: they start afresh, e.g. the lateral capillary force with a
     /// fresh visibility search).
     pub many_state: ForceState,
+    /// `(step, time [s])` at which the current `dt` took over (a phase
+    /// schedule or `Simulation::set_dt`): the time after step n is
+    /// `time + (n − step)·dt`. `(0, 0.0)` when `dt` has been the step since
+    /// the start (and in files of format 1).
+    pub dt_epoch: (u64, f64),
 }
 
 impl<H: History, W: History> Checkpoint<H, W> {
@@ -230,6 +235,7 @@ impl<H: History, W: History> Checkpoint<H, W> {
             created_by: concat!("dryfilm ", env!("CARGO_PKG_VERSION")).to_string(),
             list_reference: Vec::new(),
             many_state: ForceState::empty(),
+            dt_epoch: (0, 0.0),
         }
     }
 
@@ -238,8 +244,8 @@ impl<H: History, W: History> Checkpoint<H, W> {
     /// inertias are positive and positions/velocities finite; one wall
     /// history per sphere; pair keys unique and naming existing ids; forces
     /// and torques absent or one per sphere; the list reference absent or
-    /// one finite position per sphere; time, dt, the reference diameter and
-    /// the interface record consistent.
+    /// one finite position per sphere; time, the dt epoch, dt, the
+    /// reference diameter and the interface record consistent.
     pub fn validate(&self) -> Result<()> {
         let bad = |s: String| Err(Error::malformed("checkpoint", s));
         let p = &self.particles;
@@ -316,6 +322,13 @@ impl<H: History, W: History> Checkpoint<H, W> {
         }
         if !self.time.is_finite() {
             return bad(format!("time {} is not finite", self.time));
+        }
+        let (es, et) = self.dt_epoch;
+        if !(et.is_finite() && es <= self.step && et <= self.time) {
+            return bad(format!(
+                "dt epoch (step {es}, time {et:e} s) is not finite or lies after the checkpoint (step {}, time {:e} s)",
+                self.step, self.time
+            ));
         }
         if !(self.dt.is_finite() && self.dt >= 0.0) {
             return bad(format!("dt {} is not >= 0 and finite", self.dt));

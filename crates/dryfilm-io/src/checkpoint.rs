@@ -12,12 +12,13 @@
 //! | 24 | 4 | CRC-32 (IEEE 802.3) of the payload, u32 little endian |
 //! | 28 | … | payload: [postcard](https://docs.rs/postcard) encoding of the type names of the two history types, then the [`Checkpoint`] |
 //!
-//! Version 2 (dryfilm 0.1 since the lossless restore) appended two fields
+//! Version 2 (dryfilm 0.1 since the lossless restore) appended three fields
 //! to the checkpoint: `list_reference` (the positions at the last
-//! neighbour-list build) and `many_state` (the many-body laws' saved state,
-//! e.g. the lateral capillary force's visibility list). Files of version 1
-//! are still read: their checkpoint lacks both fields, which come back
-//! empty, so a run restored from one rebuilds its lists at the next step
+//! neighbour-list build), `many_state` (the many-body laws' saved state,
+//! e.g. the lateral capillary force's visibility list) and `dt_epoch` (when
+//! the current time step took over). Files of version 1 are still read:
+//! their checkpoint lacks these fields, which come back empty (the epoch
+//! `(0, 0.0)`), so a run restored from one rebuilds its lists at the next step
 //! and starts the lateral force with a fresh visibility search (what every
 //! restore did before version 2: a valid continuation, but not the path
 //! the run that wrote it would have taken). Other versions are refused
@@ -85,7 +86,7 @@ struct CheckpointV1<H, W> {
 }
 
 impl<H: History, W: History> From<CheckpointV1<H, W>> for Checkpoint<H, W> {
-    /// No list reference and no many-body state (both empty).
+    /// No list reference, no many-body state (both empty), dt epoch `(0, 0.0)`.
     fn from(v: CheckpointV1<H, W>) -> Self {
         let mut c = Checkpoint::new(v.particles, v.domain, v.step, v.time, v.dt, v.seed);
         c.pair_histories = v.pair_histories;

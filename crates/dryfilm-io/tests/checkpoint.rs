@@ -31,6 +31,7 @@ fn sample(n: usize) -> Checkpoint<H, W> {
     c.torques = vec![Vec3::new(0.0, 1e-20, 0.0); n];
     c.extra.insert("scene".into(), vec![1, 2, 3, 255]);
     c.list_reference = c.particles.pos().iter().map(|x| *x + Vec3::new(1e-10, -0.0, 3e-300)).collect();
+    c.dt_epoch = (500, 1.000_000_1e-6);
     c.many_state = ForceState {
         parts: vec![
             StatePart { path: vec![], law: "a".into(), version: 3, data: vec![0, 255, 7] },
@@ -56,6 +57,7 @@ fn f64_bits(c: &Checkpoint<H, W>) -> Vec<u64> {
     c.pair_histories.iter().for_each(|(_, (x, _))| push3(x));
     v.extend(p.radius().iter().chain(p.mass()).chain(p.inertia()).map(|x| x.to_bits()));
     v.extend([c.time.to_bits(), c.dt.to_bits(), c.interface.height.to_bits(), c.interface.velocity.to_bits()]);
+    v.extend([c.dt_epoch.0, c.dt_epoch.1.to_bits()]);
     v
 }
 
@@ -268,6 +270,9 @@ fn inconsistent_states_are_refused_on_write_and_read() {
         ("not finite", Box::new(|c| c.particles.pos_mut()[1] = Vec3::new(f64::INFINITY, 0.0, 0.0))),
         ("list reference positions", Box::new(|c| c.list_reference.truncate(3))),
         ("list reference position", Box::new(|c| c.list_reference[2].y = f64::NAN)),
+        ("dt epoch", Box::new(|c| c.dt_epoch.0 = c.step + 1)),
+        ("dt epoch", Box::new(|c| c.dt_epoch.1 = 2.0 * c.time)),
+        ("dt epoch", Box::new(|c| c.dt_epoch.1 = f64::NAN)),
     ];
     for (what, f) in cases {
         let mut c = base.clone();
@@ -306,8 +311,8 @@ fn particle_arrays_of_different_lengths_are_refused() {
 /// A file of format version 1 (before the list reference and the
 /// many-body state were added), encoded here independently: the header
 /// with version 1, then the postcard encoding of the type names and the
-/// checkpoint's first 15 fields in order. It reads back with both new
-/// fields empty and every other field bit for bit.
+/// checkpoint's first 15 fields in order. It reads back with the new
+/// fields empty (the dt epoch at the start) and every other field bit for bit.
 #[test]
 fn files_of_format_version_1_are_read_without_the_new_fields() {
     assert_eq!(CHECKPOINT_VERSION, 2);
@@ -343,6 +348,7 @@ fn files_of_format_version_1_are_read_without_the_new_fields() {
     let mut want = c.clone();
     want.list_reference.clear();
     want.many_state = ForceState::empty();
+    want.dt_epoch = (0, 0.0);
     assert_eq!(back, want);
     assert_eq!(f64_bits(&back), f64_bits(&want));
     // written again, it is a version-2 file of the same state

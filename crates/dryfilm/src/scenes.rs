@@ -638,8 +638,8 @@ mod tests {
         let t_closed = k_s as f64 * dte + j as f64 * dt;
         assert!((sim.time() - t_closed).abs() < 1e-12 * t_closed, "{} vs {t_closed}", sim.time());
         // the checkpoint after the switch carries its epoch
-        assert!(!checkpoints[0].extra.contains_key(crate::sim::DT_EPOCH_KEY));
-        assert!(checkpoints[1].extra.contains_key(crate::sim::DT_EPOCH_KEY));
+        assert_eq!(checkpoints[0].dt_epoch, (0, 0.0));
+        assert_eq!(checkpoints[1].dt_epoch.0, k_s);
         // a restart from before and from after the switch ends bit-identically
         for c in &checkpoints {
             let mut r = restore(&s, c).unwrap();
@@ -666,7 +666,7 @@ mod tests {
         let mut b = build(&s2).unwrap();
         b.run_steps(300).unwrap();
         assert_eq!(state_bits(&a), state_bits(&b));
-        assert!(b.checkpoint().extra.is_empty());
+        assert_eq!(b.checkpoint().dt_epoch, (0, 0.0));
     }
 
     #[test]

@@ -37,35 +37,6 @@ use dryfilm_integrate::{SphereIntegrator, SphereStep};
 use dryfilm_io::CheckpointFile;
 use std::sync::Arc;
 
-/// Key of [`Checkpoint::extra`] that holds the dt epoch (step, time) of a
-/// run whose dt changed ([`Simulation::set_dt`], [`Scene::early_dt`]): 16
-/// bytes, the step (u64) and the time (f64 bits), little-endian.
-pub const DT_EPOCH_KEY: &str = "dt_epoch";
-
-fn encode_epoch((step, time): (u64, f64)) -> Vec<u8> {
-    let mut b = step.to_le_bytes().to_vec();
-    b.extend_from_slice(&time.to_bits().to_le_bytes());
-    b
-}
-
-/// The epoch stored under [`DT_EPOCH_KEY`]; errors when it is not 16
-/// bytes, its time is not finite or it lies after the checkpoint.
-fn decode_epoch(b: &[u8], step: u64, time: f64) -> Result<(u64, f64)> {
-    let bad = |why: String| Error::malformed("checkpoint", format!("extra `{DT_EPOCH_KEY}`: {why}"));
-    let (s, t) = match (b.get(0..8), b.get(8..16)) {
-        (Some(s), Some(t)) if b.len() == 16 => (s, t),
-        _ => return Err(bad(format!("{} bytes, need 16 (step u64, time f64)", b.len()))),
-    };
-    let s = u64::from_le_bytes(s.try_into().map_err(|_| bad("step".into()))?);
-    let t = f64::from_bits(u64::from_le_bytes(t.try_into().map_err(|_| bad("time".into()))?));
-    if !t.is_finite() || s > step || t > time {
-        return Err(bad(format!(
-            "epoch (step {s}, time {t:e} s) is not finite or lies after the checkpoint (step {step}, time {time:e} s)"
-        )));
-    }
-    Ok((s, t))
-}
-
 /// Storage is sorted by cell every this many steps (and at the start).
 pub const SORT_EVERY_STEPS: u64 = 1000;
 /// Spheres per task of the parallel sphere pass.
@@ -574,9 +545,7 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
             c.list_reference = self.ref_pos.clone();
         }
         c.many_state = self.laws.many_laws().save_state();
-        if self.dt_epoch != (0, 0.0) {
-            c.extra.insert(DT_EPOCH_KEY.to_string(), encode_epoch(self.dt_epoch));
-        }
+        c.dt_epoch = self.dt_epoch;
         c
     }
 
@@ -632,10 +601,6 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
                 ),
             ));
         }
-        let dt_epoch = match c.extra.get(DT_EPOCH_KEY) {
-            None => (0, 0.0),
-            Some(b) => decode_epoch(b, c.step, c.time)?,
-        };
         if let Err(e) = self.laws.many_laws_mut().load_state(&c.many_state) {
             self.laws.many_laws_mut().invalidate();
             return Err(e);
@@ -644,7 +609,7 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
         self.step = c.step;
         self.time = c.time;
         self.dt = c.dt;
-        self.dt_epoch = dt_epoch;
+        self.dt_epoch = c.dt_epoch;
         self.seed = c.seed;
         self.diameter = c.diameter;
         self.wall_history = c.wall_histories.clone();

@@ -41,8 +41,10 @@ fn main() -> dryfilm::Result<()> {
     sim.run_steps(steps)?;
     let s = t.elapsed().as_secs_f64();
     let n = sim.particles().len();
+    // equal digests: bit-identical states (to compare builds or thread counts)
+    let digest = sim.particles().state_digest();
     println!(
-        "{preset}: {n} spheres, {steps} steps from step {} (h/d {:.3}), {threads} thread(s): {:.1} us per step, {:.1} ns per particle-step; {} radial pairs, {} contacts",
+        "{preset}: {n} spheres, {steps} steps from step {} (h/d {:.3}), {threads} thread(s): {:.1} us per step, {:.1} ns per particle-step; {} radial pairs, {} contacts; state digest {digest:016x}",
         sim.step_count() - steps,
         sim.h_over_d(),
         s * 1e6 / steps as f64,

@@ -189,6 +189,22 @@ impl Particles {
     pub fn next_id(&self) -> ParticleId {
         self.next_id
     }
+    /// A 64-bit digest (FNV-1a over the little-endian bytes) of every
+    /// position and velocity, in storage order: equal digests mean
+    /// bit-identical kinematic states (to compare builds, thread counts or
+    /// a resumed run with an uninterrupted one). Not a checksum for files.
+    #[must_use]
+    pub fn state_digest(&self) -> u64 {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for v in self.pos.iter().chain(&self.vel) {
+            for x in [v.x, v.y, v.z] {
+                for b in x.to_bits().to_le_bytes() {
+                    h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+                }
+            }
+        }
+        h
+    }
     /// Largest radius \[m\] (0 when empty).
     pub fn max_radius(&self) -> f64 {
         self.radius.iter().copied().fold(0.0, f64::max)
@@ -298,5 +314,34 @@ mod tests {
         assert!(p.push_sphere(Vec3::ZERO, -1.0, &m, 0).is_err());
         // I = 2/5 m r^2
         assert!((p.inertia()[2] - 0.4 * p.mass()[2] * 1.0).abs() < 1e-12 * p.inertia()[2]);
+    }
+
+    /// The digest is FNV-1a 64 (offset basis and prime of the published
+    /// specification, Fowler–Noll–Vo) over the positions' then the
+    /// velocities' bytes; one flipped bit of one velocity changes it.
+    #[test]
+    fn state_digest_is_fnv1a_of_the_kinematic_bytes() {
+        // the specification's test vectors: "" and "a"
+        fn fnv1a(bytes: &[u8]) -> u64 {
+            bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3))
+        }
+        assert_eq!(fnv1a(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a(b"a"), 0xaf63_dc4c_8601_ec8c);
+        let mut p = Particles::new();
+        assert_eq!(p.state_digest(), fnv1a(b""));
+        let m = Material::silica();
+        p.push_sphere(Vec3::new(1e-8, 2e-8, 3e-8), 2.5e-8, &m, 0).unwrap();
+        p.push_sphere(Vec3::new(-4e-8, 5e-8, 6e-8), 2.5e-8, &m, 0).unwrap();
+        p.vel_mut()[1] = Vec3::new(0.1, -0.2, 0.3);
+        let mut bytes = Vec::new();
+        for v in p.pos().iter().chain(p.vel()) {
+            for x in [v.x, v.y, v.z] {
+                bytes.extend_from_slice(&x.to_le_bytes());
+            }
+        }
+        assert_eq!(p.state_digest(), fnv1a(&bytes));
+        let before = p.state_digest();
+        p.vel_mut()[1].z = f64::from_bits(p.vel()[1].z.to_bits() ^ 1);
+        assert_ne!(p.state_digest(), before);
     }
 }

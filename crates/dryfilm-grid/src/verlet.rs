@@ -11,12 +11,17 @@ use std::mem::size_of;
 
 /// Smallest number of particles a rayon task handles (gather, rebuild).
 const MIN_PARTICLES_PER_TASK: usize = 1024;
-/// Fewest listed pairs a task of the parallel pair loop handles: each costs
-/// 2–15 ns (cheap reject to a DLVO evaluation), so a task is ≥ 8–60 µs of
-/// work, far above rayon's per-task overhead (~1 µs). Chunks are sized by
-/// pairs, not particles, so a scene with many neighbours per sphere (DLVO:
-/// ~20 listed pairs per sphere) splits even at the paper's 841 spheres.
-const MIN_PAIRS_PER_TASK: usize = 4096;
+/// Fewest listed pairs a task of the parallel pair loop handles. Since the
+/// central laws (double layer, van der Waals) have a list of their own
+/// ([`RadialList`](crate::RadialList)), this list holds only the pairs in
+/// contact range, a few per sphere, and a pair costs 5–150 ns (a cheap
+/// reject to a Hertz–Mindlin contact with MDR springs and a bridge), so a
+/// task is ≥ 3 µs of work, above rayon's per-task overhead (~1 µs). At the
+/// paper's 841 spheres the split is then about four chunks per thread (the
+/// former floor of 4096 pairs, sized for a list that carried the double
+/// layer, left one chunk of 820 spheres and a second of 21: the pair loop ran
+/// on one thread).
+const MIN_PAIRS_PER_TASK: usize = 512;
 /// Below this many buffered cross-chunk terms the second pass runs serially.
 const MIN_CROSS_PARALLEL: usize = 32_768;
 /// Particles per chunk of the parallel rebuild (fixed: the result does not
@@ -256,6 +261,15 @@ struct Ctx<'a, P: PairForce> {
     /// Particles per chunk.
     chunk: usize,
     n: usize,
+}
+
+/// Particles per chunk of the parallel pair loop over `n` particles with
+/// `pairs` listed pairs on `threads` threads: about four tasks per thread,
+/// each with at least [`MIN_PAIRS_PER_TASK`] listed pairs (the result does
+/// not depend on the split, only the speed does).
+fn pair_chunk(n: usize, pairs: usize, threads: usize) -> usize {
+    let pairs_per_particle = pairs.div_ceil(n).max(1);
+    n.div_ceil(4 * threads).max(MIN_PAIRS_PER_TASK.div_ceil(pairs_per_particle))
 }
 
 /// Evaluates the pairs of chunks `c0..c1` (pairs whose smaller storage index
@@ -659,7 +673,7 @@ impl<H: History> PairList<H> {
     /// `out.torque_j`.
     ///
     /// With `parallel`, the work runs on the ambient rayon pool in chunks of
-    /// consecutive particles holding at least 4096 listed pairs (about four
+    /// consecutive particles holding at least 512 listed pairs (about four
     /// chunks per thread); the result is
     /// bit-identical to the serial path and independent of the thread count
     /// (see the type's docs). The parallel path scales best when storage is
@@ -734,15 +748,8 @@ impl<H: History> PairList<H> {
         if self.pairs.is_empty() {
             return Ok(PairStats::default());
         }
-        let chunk = if parallel {
-            // about four tasks per thread, each with at least MIN_PAIRS_PER_TASK
-            // listed pairs (the result does not depend on the split)
-            let threads = rayon::current_num_threads().clamp(1, 64);
-            let pairs_per_particle = self.pairs.len().div_ceil(n);
-            n.div_ceil(4 * threads).max(MIN_PAIRS_PER_TASK.div_ceil(pairs_per_particle))
-        } else {
-            n
-        };
+        let chunk =
+            if parallel { pair_chunk(n, self.pairs.len(), rayon::current_num_threads().clamp(1, 64)) } else { n };
         let nchunks = n.div_ceil(chunk);
         if self.scratch.len() < nchunks {
             self.scratch.resize_with(nchunks, ChunkScratch::default);
@@ -890,6 +897,26 @@ impl<H: History> PairList<H> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The paper's scenes split the contact pair loop evenly: with the few
+    /// listed pairs per sphere of a contact-range list (4–8), 841 spheres
+    /// (monolayer) and 1683 (bilayer) on two threads give at least two
+    /// chunks per thread and no chunk above a quarter of the spheres (the
+    /// floor of 4096 pairs gave 820 + 21 spheres: one thread did the loop).
+    /// A large film keeps four chunks per thread; a tiny one stays whole.
+    #[test]
+    fn pair_loop_splits_the_paper_scenes_across_threads() {
+        for n in [841usize, 1683] {
+            for pp in [4usize, 5, 8] {
+                let c = pair_chunk(n, pp * n, 2);
+                let chunks = n.div_ceil(c);
+                assert!(chunks >= 4 && c <= n.div_ceil(4), "n {n}, {pp} pairs/sphere: chunk {c}, {chunks} chunks");
+            }
+        }
+        assert_eq!(pair_chunk(1_000_000, 5_000_000, 2), 125_000, "10⁶ spheres: four chunks per thread");
+        assert!(pair_chunk(50, 200, 2) >= 50, "50 spheres, 200 pairs: below the floor, one task");
+        assert!(pair_chunk(10, 0, 2) >= 10, "no pairs: one task, no division by zero");
+    }
 
     #[test]
     fn stats_ties_go_to_the_smaller_pair_index_in_any_order() {

@@ -173,18 +173,9 @@ fn loadavg() -> String {
         .unwrap_or_default()
 }
 
-/// FNV-1a over the bits of every position and velocity.
+/// The state digest of every position and velocity (`Particles::state_digest`).
 fn digest(sim: &FilmSim) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let p = sim.particles();
-    for v in p.pos().iter().chain(p.vel()) {
-        for x in [v.x, v.y, v.z] {
-            for b in x.to_bits().to_le_bytes() {
-                h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
-            }
-        }
-    }
-    h
+    sim.particles().state_digest()
 }
 
 /// The preset with the box and the coverage 1.0 (and the placement's

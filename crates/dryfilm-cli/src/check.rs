@@ -154,8 +154,19 @@ pub fn check(scene: &SceneFile, opts: &CheckOptions) -> CheckReport {
         match advise_dyn(&input, &integ) {
             Ok(r) => {
                 if let Some(text) = &mut report.advisor {
+                    let what = if input.network_factor == 1.0 {
+                        "isolated contacts, network factor 1".to_string()
+                    } else {
+                        format!(
+                            "the switch lies below {} x the deposit's height ({:.2} d): checked as the late step, \
+                             network factor {}",
+                            scenes::EARLY_DEPOSIT_MARGIN,
+                            scenes::deposit_height_over_d(scene),
+                            input.network_factor
+                        )
+                    };
                     text.push_str(&format!(
-                        "\nearly step, while h/d > {} (isolated contacts, network factor 1):\n{r}",
+                        "\nearly step, while h/d > {} ({what}):\n{r}",
                         scene.integrator.early_above_h_over_d.unwrap_or(f64::NAN)
                     ));
                 }

@@ -696,7 +696,10 @@ impl TimeStepReport {
             }
         };
         let s = self.scheme;
-        hard(format!("{s} stability limit on the stiffest contact (chain of contacts)"), self.contact_limit);
+        hard(
+            format!("{s} stability limit on the stiffest contact (network of contacts, chi = {})", self.network_factor),
+            self.contact_limit,
+        );
         hard(format!("{s} free-particle stability limit"), self.free_particle_limit);
         hard(
             format!("{s} kinetic temperature {HEATING_RATIO} x the bath's, (2/3) m/xi (it diverges at 2m/xi)"),
@@ -761,7 +764,7 @@ impl fmt::Display for TimeStepReport {
         writeln!(f, "time-step advisor ({}), r = {:.2} nm, m = {:.4e} kg", self.scheme, self.radius * 1e9, self.mass)?;
         writeln!(f, "  momentum relaxation time m/xi      {}", ns(self.momentum_relaxation_time))?;
         writeln!(f, "  Rayleigh time T_R                  {}", ns(self.rayleigh_time))?;
-        writeln!(f, "  network factor (chain of contacts) {}", self.network_factor)?;
+        writeln!(f, "  network factor chi (probe stiffness / one contact's) {}", self.network_factor)?;
         for (name, c) in
             std::iter::once(("sphere-sphere", &self.pair)).chain(self.wall.iter().map(|w| ("sphere-wall", w)))
         {

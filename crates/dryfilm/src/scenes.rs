@@ -25,10 +25,10 @@
 //! | `paper-monolayer` | the paper's coverage 1.0 (841 spheres), explicit Euler, dt = 0.01 ns, 15 µs |
 //! | `paper-bilayer` | the paper's coverage 2.0 (1683 spheres), as above |
 //! | `recommended-monolayer` | the same physics plus rotational drag, BAOAB at dt = [`RECOMMENDED_DT_NS`] |
-//! | `recommended-bilayer` | likewise for coverage 2.0 |
+//! | `recommended-bilayer` | likewise for coverage 2.0, at dt = [`RECOMMENDED_BILAYER_DT_NS`] |
 //!
 //! The paper's explicit Euler at dt = 0.01 ns is stable with the default
-//! material (silica, e = 0.5): its contact stability limit is 0.0124 ns
+//! material (silica, e = 0.5): its contact stability limit is 0.0128 ns
 //! (docs/validation.md (integrators)), so the paper presets keep the paper's
 //! choice; the time-step advisor's accuracy warnings land in
 //! [`Simulation::warnings`].
@@ -66,9 +66,9 @@ pub type FilmSim = Simulation<FilmForces, AnyIntegrator>;
 /// A checkpoint of a [`FilmSim`].
 pub type FilmCheckpoint = Checkpoint<<FilmPair as PairForce>::History, <FilmWall as WallForce>::History>;
 
-/// Time step of the `recommended-*` presets \[ns\]: BAOAB at 0.02 ns, the
+/// Time step of `recommended-monolayer` \[ns\]: BAOAB at 0.02 ns, the
 /// largest step measured that is stable and leaves the result unchanged
-/// within statistics.
+/// within statistics (the bilayer's: [`RECOMMENDED_BILAYER_DT_NS`]).
 ///
 /// Measured on whole drying runs of a reduced monolayer (0.4 µm box, 74
 /// spheres, the paper's areal density; docs/cli.md): at 0.03 ns BAOAB
@@ -77,15 +77,32 @@ pub type FilmCheckpoint = Checkpoint<<FilmPair as PairForce>::History, <FilmWall
 /// 0.005 ns (2 seeds) give final fractions on the substrate of 92–97 % and
 /// layer-1 IOFs of 0.35–0.78 with no trend in dt: the seed-to-seed spread
 /// (the final state depends chaotically on the trajectory) is larger than
-/// any dt effect. 0.02 ns is half BAOAB's contact stability limit
-/// (0.0433 ns). A finer verdict needs more seeds and the full box.
+/// any dt effect. A finer verdict needs more seeds and the full box.
+///
+/// The advisor's threshold for it is 0.0205 ns (a pressed monolayer,
+/// network factor [`MONOLAYER_NETWORK_FACTOR`]); on whole runs 0.0225 ns
+/// failed in 1 of 16 (docs/accuracy.md, "Whole-run limits of the late
+/// step").
 ///
 /// A phase schedule (`integrator.early_dt_ns` = 0.04 above
-/// `integrator.early_above_h_over_d` = 1.2, then this step) costs 1.16×
-/// less (docs/studies.md, "A phase step schedule": 2.0× less than the
-/// paper's setting, short of the 3× that would make it the presets'
-/// setting), so the presets keep the fixed step.
+/// `integrator.early_above_h_over_d` = 1.2, then this step) with the single
+/// tangential spring costs 2.72× less than the paper's setting on the
+/// reduced monolayer with every observable inside the noise (16 seeds),
+/// but on the paper's box (3 seeds) it gives a measurably more ordered
+/// monolayer (layer-1 IOF +0.17, docs/studies.md), so the presets keep
+/// the fixed step and the MDR law.
 pub const RECOMMENDED_DT_NS: f64 = 0.02;
+
+/// Time step of `recommended-bilayer` \[ns\]: BAOAB at 0.015 ns.
+///
+/// Two layers stiffen the late phase (network factor
+/// [`MULTILAYER_NETWORK_FACTOR`]: the advisor's threshold is 0.0168 ns).
+/// Measured on the reduced bilayer (0.3 µm box, coverage 2: 83 spheres,
+/// 8 seeds; docs/accuracy.md): at the monolayer's 0.02 ns the late phase
+/// (h/d 0.05–0.5) runs at a median kinetic temperature of 240–540 K per
+/// run and one film of eight lifts off the substrate at the end; at
+/// 0.015 ns at 22–31 K (the paper's explicit Euler at 0.01 ns: 73–128 K).
+pub const RECOMMENDED_BILAYER_DT_NS: f64 = 0.015;
 
 /// A named scene.
 #[derive(Debug, Clone, Copy)]
@@ -126,7 +143,7 @@ pub const PRESETS: [Preset; 4] = [
     },
     Preset {
         name: "recommended-bilayer",
-        description: "paper-bilayer physics + rotational drag, BAOAB at dt = 0.02 ns",
+        description: "paper-bilayer physics + rotational drag, BAOAB at dt = 0.015 ns",
         make: recommended_bilayer,
     },
 ];
@@ -139,15 +156,11 @@ pub fn preset(name: &str) -> Result<SceneFile> {
     })
 }
 
-fn recommended(mut s: SceneFile, name: &str, what: &str) -> SceneFile {
+fn recommended(mut s: SceneFile, name: &str, what: &str, dt_ns: f64) -> SceneFile {
     s.name = name.into();
-    s.description = format!("{what} with rotational drag, BAOAB at dt = {RECOMMENDED_DT_NS} ns");
+    s.description = format!("{what} with rotational drag, BAOAB at dt = {dt_ns} ns");
     s.forces.drag.rotational = true;
-    s.integrator = sf::IntegratorSection {
-        scheme: sf::SchemeName::Baoab,
-        dt_ns: RECOMMENDED_DT_NS,
-        ..sf::IntegratorSection::default()
-    };
+    s.integrator = sf::IntegratorSection { scheme: sf::SchemeName::Baoab, dt_ns, ..sf::IntegratorSection::default() };
     s.output.directory = format!("output/{name}");
     s
 }
@@ -156,14 +169,24 @@ fn recommended(mut s: SceneFile, name: &str, what: &str) -> SceneFile {
 /// drag, BAOAB at dt = [`RECOMMENDED_DT_NS`].
 #[must_use]
 pub fn recommended_monolayer() -> SceneFile {
-    recommended(SceneFile::paper_monolayer(), "recommended-monolayer", "paper monolayer (coverage 1.0)")
+    recommended(
+        SceneFile::paper_monolayer(),
+        "recommended-monolayer",
+        "paper monolayer (coverage 1.0)",
+        RECOMMENDED_DT_NS,
+    )
 }
 
 /// `recommended-bilayer`: [`SceneFile::paper_bilayer`] with rotational drag,
-/// BAOAB at dt = [`RECOMMENDED_DT_NS`].
+/// BAOAB at dt = [`RECOMMENDED_BILAYER_DT_NS`].
 #[must_use]
 pub fn recommended_bilayer() -> SceneFile {
-    recommended(SceneFile::paper_bilayer(), "recommended-bilayer", "paper bilayer (coverage 2.0)")
+    recommended(
+        SceneFile::paper_bilayer(),
+        "recommended-bilayer",
+        "paper bilayer (coverage 2.0)",
+        RECOMMENDED_BILAYER_DT_NS,
+    )
 }
 
 /// The force laws of a scene file, each `None` when switched off.
@@ -341,8 +364,91 @@ pub fn particles(scene: &SceneFile) -> Result<Particles> {
     Ok(p)
 }
 
+/// Network factor χ of a monolayer film's time-step check \[-\]: the
+/// contact stiffness and damping of the advisor's stability probe are χ
+/// times one contact's ([`AdvisorInput::network_factor`]).
+///
+/// The late phase of a drying monolayer is a layer pressed together by the
+/// capillary forces: a triangular layer of loaded contacts. The highest
+/// in-plane mode of a triangular lattice of equal central springs k has
+/// ω² = 6k/m (at the zone-boundary M point: two of the three bond
+/// directions stretched in antiphase), 3× the isolated pair's relative
+/// coordinate (2k/m); a chain has 4k/m (χ = 2, the advisor's generic
+/// [`dryfilm_integrate::advisor::NETWORK_FACTOR`]).
+///
+/// Measured on whole drying runs (docs/accuracy.md, "Whole-run limits of
+/// the late step"; reduced monolayer, 41 spheres, 16 seeds each, BAOAB
+/// after a 0.04 ns early step): 0.02 ns finished in every run, 0.0225 ns
+/// failed in 1 of 16, 0.025 ns in 4 of 16, all in the late phase (h/d
+/// 0.08–0.67). With χ = 2 the advisor's threshold was 0.0270 ns, above
+/// those failures; with χ = 3 it is 0.0205 ns.
+pub const MONOLAYER_NETWORK_FACTOR: f64 = 3.0;
+
+/// Network factor χ of a film that deposits two or more layers \[-\]
+/// ([`MONOLAYER_NETWORK_FACTOR`] for one): a sphere of the lower layer is
+/// held by its six neighbours in the layer and three in the layer above
+/// (close packing). The highest mode of a face-centred cubic lattice of
+/// equal central springs has ω² = 8k/m (at the X point), 4× the isolated
+/// pair's 2k/m.
+///
+/// Measured (docs/accuracy.md): the reduced bilayer (83 spheres) under
+/// BAOAB at 0.02 ns heats to 500–1 900 K in its late phase (h/d < 0.5,
+/// kinetic temperature; 75 K under the paper's explicit Euler at 0.01 ns)
+/// and in 12 of 32 runs the whole film lifts off the substrate at the end.
+pub const MULTILAYER_NETWORK_FACTOR: f64 = 4.0;
+
+/// The network factor of `scene`'s time-step check \[-\]:
+/// [`MULTILAYER_NETWORK_FACTOR`] when its deposit has two or more layers
+/// ([`deposit_height_over_d`] > 1, or undefined), else
+/// [`MONOLAYER_NETWORK_FACTOR`].
+#[must_use]
+pub fn film_network_factor(scene: &SceneFile) -> f64 {
+    if deposit_height_over_d(scene) == 1.0 {
+        MONOLAYER_NETWORK_FACTOR
+    } else {
+        MULTILAYER_NETWORK_FACTOR
+    }
+}
+
+/// Margin on the deposit's height above which the early step of a phase
+/// schedule is checked as isolated contacts \[-\]: `integrator.early_above_h_over_d`
+/// ≥ this × [`deposit_height_over_d`]. Below it the falling interface
+/// reaches the deposit while the early step is still in use and presses
+/// its contacts like the late phase's, so the early step is checked
+/// against the late step's limits ([`early_advisor_input`]).
+///
+/// Measured (docs/accuracy.md, BAOAB 0.04 ns early, 16 seeds): the
+/// reduced monolayer (deposit height 1 d) fails in 16 of 16 runs with the
+/// switch at h/d 1.0 (at h/d 1.04–1.08) and finishes in 16 of 16 at 1.1
+/// and 1.2; the reduced bilayer (1.82 d) fails in 4 of the first 4 runs
+/// with the switch at 1.2 (at h/d 1.9–2.0).
+pub const EARLY_DEPOSIT_MARGIN: f64 = 1.2;
+
+/// Height of the final deposit of `scene`'s spheres over the reference
+/// diameter d \[-\]: close-packed layers of the scene's coverage stacked
+/// as in hcp, 1 + (n − 1)·√(2/3) for n = ⌈coverage⌉ ≥ 1 layers, where
+/// the coverage is the spheres' close-packed area, Σ 2√3 rᵢ², over the
+/// box's (1.0 for the paper's monolayer: 841 spheres in 1.35 µm; 2.0 for
+/// its bilayer: 1.82). NaN when the scene has no spheres or no box.
+#[must_use]
+pub fn deposit_height_over_d(scene: &SceneFile) -> f64 {
+    let area = scene.domain.lx_nm * scene.domain.ly_nm;
+    let packed = match &scene.particles.random {
+        Some(r) => r.count as f64 * 2.0 * 3f64.sqrt() * r.radius_nm * r.radius_nm,
+        None => scene.particles.sphere.iter().map(|s| 2.0 * 3f64.sqrt() * (s.radius() * 1e9).powi(2)).sum(),
+    };
+    let coverage = packed / area;
+    if !(coverage > 0.0 && coverage.is_finite()) {
+        return f64::NAN;
+    }
+    // a coverage that is whole up to rounding fills that many layers
+    let layers = (coverage * (1.0 - 1e-9)).ceil().max(1.0);
+    1.0 + (layers - 1.0) * (2.0f64 / 3.0).sqrt()
+}
+
 /// The time-step advisor's view of `scene` (mean radius, its materials and
-/// restitution, reference load 2πγr).
+/// restitution, reference load 2πγr, the network factor of its deposit,
+/// [`film_network_factor`]).
 pub fn advisor_input(scene: &SceneFile) -> Result<AdvisorInput> {
     let r = 0.5 * scene.diameter();
     let sphere = scene.materials.sphere.to_material()?;
@@ -352,21 +458,36 @@ pub fn advisor_input(scene: &SceneFile) -> Result<AdvisorInput> {
         substrate: Some(substrate),
         restitution: Some(scene.forces.contact.restitution),
         load: ContactLoad::Force(2.0 * std::f64::consts::PI * gamma * r),
+        network_factor: film_network_factor(scene),
         ..AdvisorInput::new(sphere, r)
     })
 }
 
 /// The time-step advisor's view of the early phase of `scene`'s step
 /// schedule (`integrator.early_dt_ns`, used while h/d is above
-/// `integrator.early_above_h_over_d`): [`advisor_input`] (the capillary
-/// load 2πγr, carried by the spheres the falling interface sweeps down)
-/// with isolated contacts, network factor χ = 1: the spheres are suspended
-/// (volume fraction ≈ 0.2 in the paper's film) and no chain of loaded
-/// contacts has formed on the substrate yet. χ = 2 (the chain) is the
-/// late step's check; the jammed packing of docs/accuracy.md, whose
-/// measured limit lies below the χ = 1 threshold, is a late state.
+/// `integrator.early_above_h_over_d`).
+///
+/// When the switch lies at least [`EARLY_DEPOSIT_MARGIN`] × the deposit's
+/// height ([`deposit_height_over_d`]) above the substrate:
+/// [`advisor_input`] (the capillary load 2πγr, carried by the spheres the
+/// falling interface sweeps down) with isolated contacts, network factor
+/// χ = 1: the spheres are suspended (volume fraction ≈ 0.2 in the paper's
+/// film) and no layer of loaded contacts has formed on the substrate yet.
+/// Below it, [`advisor_input`] itself (χ = [`film_network_factor`]): the
+/// interface reaches the deposit during the early phase. The jammed
+/// packing of docs/accuracy.md, whose measured limit lies below the χ = 1
+/// threshold, is a late state.
 pub fn early_advisor_input(scene: &SceneFile) -> Result<AdvisorInput> {
-    Ok(AdvisorInput { network_factor: 1.0, ..advisor_input(scene)? })
+    let late = advisor_input(scene)?;
+    // (an undefined deposit height, NaN, counts as reached)
+    let reaches = |x: f64| {
+        let above = EARLY_DEPOSIT_MARGIN * deposit_height_over_d(scene);
+        above.is_nan() || x < above
+    };
+    match scene.integrator.early_above_h_over_d {
+        Some(x) if reaches(x) => Ok(late),
+        _ => Ok(AdvisorInput { network_factor: 1.0, ..late }),
+    }
 }
 
 /// Builds the simulation of `scene` (validated first): particles, box,
@@ -690,8 +811,9 @@ mod tests {
         let mut s = baoab(small(SceneFile::paper_monolayer()));
         // one Hertz contact under 2πγr: 2/ω_n = 0.052 ns undamped; BAOAB
         // with the e = 0.5 dashpot is stable below 0.0419 ns for an
-        // isolated contact (χ = 1, the early phase), 0.0270 ns for the
-        // chain (χ = 2: twice the stiffness and damping, the late step)
+        // isolated contact (χ = 1, the early phase), 0.0270 ns for a
+        // chain (χ = 2: twice the stiffness and damping), 0.0205 ns for
+        // the triangular layer of the late step (χ = 3)
         s.integrator.early_dt_ns = Some(0.045);
         s.integrator.early_above_h_over_d = Some(1.2);
         match build(&s) {
@@ -712,6 +834,73 @@ mod tests {
         s.integrator.early_above_h_over_d = None;
         s.integrator.dt_ns = 0.04;
         assert!(matches!(build(&s), Err(Error::TimeStep { .. })));
+    }
+
+    #[test]
+    fn deposit_height_counts_close_packed_layers() {
+        let sqrt23 = (2.0f64 / 3.0).sqrt();
+        // the paper's boxes: 841 spheres fill one close-packed layer (coverage 0.9991), 1683 two (1.9993)
+        assert_eq!(deposit_height_over_d(&SceneFile::paper_monolayer()), 1.0);
+        let two = deposit_height_over_d(&SceneFile::paper_bilayer());
+        assert!((two - (1.0 + sqrt23)).abs() < 1e-15, "{two}");
+        // a third of a layer still sits on the substrate; 2.5 layers stack three high
+        let mut s = SceneFile::paper_monolayer();
+        s.particles.random.as_mut().unwrap().count = 280;
+        assert_eq!(deposit_height_over_d(&s), 1.0);
+        s.particles.random.as_mut().unwrap().count = 2103;
+        assert!((deposit_height_over_d(&s) - (1.0 + 2.0 * sqrt23)).abs() < 1e-15);
+        s.particles.random.as_mut().unwrap().count = 0;
+        assert!(deposit_height_over_d(&s).is_nan());
+    }
+
+    #[test]
+    fn an_early_phase_that_reaches_the_deposit_is_checked_as_the_late_step() {
+        let mut s = baoab(small(SceneFile::paper_monolayer()));
+        s.integrator.early_dt_ns = Some(0.04);
+        // the switch at 1.2 d above a one-layer deposit: isolated contacts (χ = 1)
+        s.integrator.early_above_h_over_d = Some(1.2);
+        assert_eq!(early_advisor_input(&s).unwrap().network_factor, 1.0);
+        assert!(build(&s).is_ok());
+        // at 1.0 d the interface presses the layer while the early step lasts
+        // (measured: 16 of 16 runs of the reduced monolayer failed at h/d 1.04–1.08)
+        s.integrator.early_above_h_over_d = Some(1.0);
+        assert_eq!(early_advisor_input(&s).unwrap().network_factor, MONOLAYER_NETWORK_FACTOR);
+        match build(&s) {
+            Err(Error::TimeStep { limit, reason, .. }) => {
+                assert!(reason.starts_with("early step"), "{reason}");
+                // the late step's limit (χ = 3), below the 0.0225 ns that failed on whole runs
+                assert!(limit < 0.0225e-9 && limit > 0.02e-9, "{limit}");
+            }
+            Err(e) => panic!("expected a TimeStep error, got {e}"),
+            Ok(_) => panic!("expected a TimeStep error, the build passed"),
+        }
+        // the bilayer's deposit is 1.82 d high: the monolayer's switch at 1.2 reaches it
+        let mut b = baoab(SceneFile::paper_bilayer());
+        b.integrator.early_dt_ns = Some(0.04);
+        b.integrator.early_above_h_over_d = Some(1.2);
+        assert_eq!(early_advisor_input(&b).unwrap().network_factor, MULTILAYER_NETWORK_FACTOR);
+        b.integrator.early_above_h_over_d = Some(2.4);
+        assert_eq!(early_advisor_input(&b).unwrap().network_factor, 1.0);
+    }
+
+    #[test]
+    fn the_late_step_limit_lies_between_the_measured_stable_and_failing_steps() {
+        // whole drying runs of the reduced monolayer (docs/accuracy.md): BAOAB's
+        // late step 0.02 ns finished in every run, 0.0225 ns failed in 1 of 16
+        let mut s = baoab(small(SceneFile::paper_monolayer()));
+        s.integrator.dt_ns = 0.02;
+        assert!(build(&s).is_ok());
+        s.integrator.dt_ns = 0.0225;
+        assert!(matches!(build(&s), Err(Error::TimeStep { .. })));
+        // the reduced bilayer (83 spheres, two layers): 0.02 ns heated its late
+        // phase to 240–540 K, 0.015 ns (the preset) did not
+        let mut b = preset("recommended-bilayer").unwrap();
+        (b.domain.lx_nm, b.domain.ly_nm) = (300.0, 300.0);
+        b.particles.random.as_mut().unwrap().count = 83;
+        assert_eq!(b.integrator.dt_ns, RECOMMENDED_BILAYER_DT_NS);
+        assert!(build(&b).is_ok());
+        b.integrator.dt_ns = 0.02;
+        assert!(matches!(build(&b), Err(Error::TimeStep { .. })));
     }
 
     #[test]

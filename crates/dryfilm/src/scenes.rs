@@ -391,10 +391,12 @@ pub const MONOLAYER_NETWORK_FACTOR: f64 = 3.0;
 /// equal central springs has ω² = 8k/m (at the X point), 4× the isolated
 /// pair's 2k/m.
 ///
-/// Measured (docs/accuracy.md): the reduced bilayer (83 spheres) under
-/// BAOAB at 0.02 ns heats to 500–1 900 K in its late phase (h/d < 0.5,
-/// kinetic temperature; 75 K under the paper's explicit Euler at 0.01 ns)
-/// and in 12 of 32 runs the whole film lifts off the substrate at the end.
+/// Measured (docs/accuracy.md): the reduced bilayer (83 spheres, 8 seeds)
+/// under BAOAB at 0.02 ns runs its late phase (h/d 0.05–0.5) at a median
+/// kinetic temperature of 244–542 K per run (73–128 K under the paper's
+/// explicit Euler at 0.01 ns, 22–31 K under BAOAB at 0.015 ns); with the
+/// single tangential spring 11 of 32 such films end with < 10 % of their
+/// spheres on the substrate (the whole film lifts off at h/d ≈ 0.03).
 pub const MULTILAYER_NETWORK_FACTOR: f64 = 4.0;
 
 /// The network factor of `scene`'s time-step check \[-\]:

@@ -154,7 +154,7 @@ pub fn check(scene: &SceneFile, opts: &CheckOptions) -> CheckReport {
         match advise_dyn(&input, &integ) {
             Ok(r) => {
                 if let Some(text) = &mut report.advisor {
-                    let what = if input.network_factor == 1.0 {
+                    let what = if !scenes::early_phase_reaches_deposit(scene) {
                         "isolated contacts, network factor 1".to_string()
                     } else {
                         format!(

@@ -400,12 +400,12 @@ pub const MONOLAYER_NETWORK_FACTOR: f64 = 3.0;
 pub const MULTILAYER_NETWORK_FACTOR: f64 = 4.0;
 
 /// The network factor of `scene`'s time-step check \[-\]:
-/// [`MULTILAYER_NETWORK_FACTOR`] when its deposit has two or more layers
-/// ([`deposit_height_over_d`] > 1, or undefined), else
-/// [`MONOLAYER_NETWORK_FACTOR`].
+/// [`MONOLAYER_NETWORK_FACTOR`] when its spheres fill one layer
+/// ([`deposit_layers`]), else (two or more, or undefined)
+/// [`MULTILAYER_NETWORK_FACTOR`].
 #[must_use]
 pub fn film_network_factor(scene: &SceneFile) -> f64 {
-    if deposit_height_over_d(scene) == 1.0 {
+    if deposit_layers(scene) == Some(1) {
         MONOLAYER_NETWORK_FACTOR
     } else {
         MULTILAYER_NETWORK_FACTOR
@@ -426,26 +426,43 @@ pub fn film_network_factor(scene: &SceneFile) -> f64 {
 /// with the switch at 1.2 (at h/d 1.9–2.0).
 pub const EARLY_DEPOSIT_MARGIN: f64 = 1.2;
 
+/// Number of close-packed layers `scene`'s spheres fill: ⌈coverage⌉ ≥ 1,
+/// with the coverage of [`dryfilm_analysis::coverage`] (Σ 2√3 rᵢ² over
+/// the box's area: 0.9991 for the paper's monolayer, 841 spheres in
+/// 1.35 µm, so one layer; 1.9993 for its bilayer, two). A coverage that is
+/// whole up to rounding (1e-9) fills that many layers. `None` without
+/// spheres, with a non-positive radius or box.
+#[must_use]
+pub fn deposit_layers(scene: &SceneFile) -> Option<u32> {
+    let area = nm(scene.domain.lx_nm) * nm(scene.domain.ly_nm);
+    let c = match &scene.particles.random {
+        Some(r) => dryfilm_analysis::coverage(std::iter::repeat_n(nm(r.radius_nm), r.count), area),
+        None => dryfilm_analysis::coverage(scene.particles.sphere.iter().map(|s| s.radius()), area),
+    }
+    .ok()?;
+    (c > 0.0 && c.is_finite()).then(|| (c * (1.0 - 1e-9)).ceil().clamp(1.0, u32::MAX as f64) as u32)
+}
+
 /// Height of the final deposit of `scene`'s spheres over the reference
-/// diameter d \[-\]: close-packed layers of the scene's coverage stacked
-/// as in hcp, 1 + (n − 1)·√(2/3) for n = ⌈coverage⌉ ≥ 1 layers, where
-/// the coverage is the spheres' close-packed area, Σ 2√3 rᵢ², over the
-/// box's (1.0 for the paper's monolayer: 841 spheres in 1.35 µm; 2.0 for
-/// its bilayer: 1.82). NaN when the scene has no spheres or no box.
+/// diameter d \[-\]: [`deposit_layers`] n close-packed layers stacked as
+/// in hcp, 1 + (n − 1)·√(2/3) (1 for the paper's monolayer, 1.82 for its
+/// bilayer). NaN when the layer count is undefined.
 #[must_use]
 pub fn deposit_height_over_d(scene: &SceneFile) -> f64 {
-    let area = scene.domain.lx_nm * scene.domain.ly_nm;
-    let packed = match &scene.particles.random {
-        Some(r) => r.count as f64 * 2.0 * 3f64.sqrt() * r.radius_nm * r.radius_nm,
-        None => scene.particles.sphere.iter().map(|s| 2.0 * 3f64.sqrt() * (s.radius() * 1e9).powi(2)).sum(),
+    deposit_layers(scene).map_or(f64::NAN, |n| 1.0 + f64::from(n - 1) * (2.0f64 / 3.0).sqrt())
+}
+
+/// True when `scene`'s phase schedule keeps its early step until the
+/// falling interface reaches the deposit: `integrator.early_above_h_over_d`
+/// below [`EARLY_DEPOSIT_MARGIN`] × [`deposit_height_over_d`] (or that
+/// height undefined). False without a schedule.
+#[must_use]
+pub fn early_phase_reaches_deposit(scene: &SceneFile) -> bool {
+    let Some(x) = scene.integrator.early_above_h_over_d else {
+        return false;
     };
-    let coverage = packed / area;
-    if !(coverage > 0.0 && coverage.is_finite()) {
-        return f64::NAN;
-    }
-    // a coverage that is whole up to rounding fills that many layers
-    let layers = (coverage * (1.0 - 1e-9)).ceil().max(1.0);
-    1.0 + (layers - 1.0) * (2.0f64 / 3.0).sqrt()
+    let above = EARLY_DEPOSIT_MARGIN * deposit_height_over_d(scene);
+    above.is_nan() || x < above
 }
 
 /// The time-step advisor's view of `scene` (mean radius, its materials and
@@ -470,7 +487,8 @@ pub fn advisor_input(scene: &SceneFile) -> Result<AdvisorInput> {
 /// `integrator.early_above_h_over_d`).
 ///
 /// When the switch lies at least [`EARLY_DEPOSIT_MARGIN`] × the deposit's
-/// height ([`deposit_height_over_d`]) above the substrate:
+/// height ([`deposit_height_over_d`]) above the substrate (not
+/// [`early_phase_reaches_deposit`]):
 /// [`advisor_input`] (the capillary load 2πγr, carried by the spheres the
 /// falling interface sweeps down) with isolated contacts, network factor
 /// χ = 1: the spheres are suspended (volume fraction ≈ 0.2 in the paper's
@@ -481,15 +499,7 @@ pub fn advisor_input(scene: &SceneFile) -> Result<AdvisorInput> {
 /// threshold, is a late state.
 pub fn early_advisor_input(scene: &SceneFile) -> Result<AdvisorInput> {
     let late = advisor_input(scene)?;
-    // (an undefined deposit height, NaN, counts as reached)
-    let reaches = |x: f64| {
-        let above = EARLY_DEPOSIT_MARGIN * deposit_height_over_d(scene);
-        above.is_nan() || x < above
-    };
-    match scene.integrator.early_above_h_over_d {
-        Some(x) if reaches(x) => Ok(late),
-        _ => Ok(AdvisorInput { network_factor: 1.0, ..late }),
-    }
+    Ok(if early_phase_reaches_deposit(scene) { late } else { AdvisorInput { network_factor: 1.0, ..late } })
 }
 
 /// Builds the simulation of `scene` (validated first): particles, box,
@@ -851,8 +861,10 @@ mod tests {
         assert_eq!(deposit_height_over_d(&s), 1.0);
         s.particles.random.as_mut().unwrap().count = 2103;
         assert!((deposit_height_over_d(&s) - (1.0 + 2.0 * sqrt23)).abs() < 1e-15);
+        assert_eq!(deposit_layers(&s), Some(3));
         s.particles.random.as_mut().unwrap().count = 0;
         assert!(deposit_height_over_d(&s).is_nan());
+        assert_eq!(deposit_layers(&s), None);
     }
 
     #[test]
@@ -861,6 +873,7 @@ mod tests {
         s.integrator.early_dt_ns = Some(0.04);
         // the switch at 1.2 d above a one-layer deposit: isolated contacts (χ = 1)
         s.integrator.early_above_h_over_d = Some(1.2);
+        assert!(!early_phase_reaches_deposit(&s));
         assert_eq!(early_advisor_input(&s).unwrap().network_factor, 1.0);
         assert!(build(&s).is_ok());
         // at 1.0 d the interface presses the layer while the early step lasts

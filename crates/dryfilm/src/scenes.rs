@@ -91,6 +91,13 @@ pub type FilmCheckpoint = Checkpoint<<FilmPair as PairForce>::History, <FilmWall
 /// but on the paper's box (3 seeds) it gives a measurably more ordered
 /// monolayer (layer-1 IOF +0.17, docs/studies.md), so the presets keep
 /// the fixed step and the MDR law.
+///
+/// On the paper's box this step itself moves the film (seeds 1 and 2: 16
+/// and 23 more spheres in layer 1 than a converged BAOAB 0.005 ns run,
+/// IOF +0.05 and +0.10; BAOAB 0.01 ns with rotational drag, seed 1: +8,
+/// +0.017, like the paper's setting). Whether the preset should take
+/// 0.01 ns, at no saving over the paper's setting, awaits three seeds of
+/// each (docs/studies.md, "Full-box confirmation").
 pub const RECOMMENDED_DT_NS: f64 = 0.02;
 
 /// Time step of `recommended-bilayer` \[ns\]: BAOAB at 0.015 ns.

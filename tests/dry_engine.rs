@@ -18,7 +18,7 @@
 //!   the force across the stretched bridge is Rabinovich's, and the bridge
 //!   breaks at S_c = (1 + θ/2) V^{1/3}.
 
-use dryfilm::io::SceneFile;
+use dryfilm::io::{CheckpointFile, SceneFile};
 use dryfilm::prelude::*;
 use dryfilm::scenes;
 use std::f64::consts::PI;
@@ -613,4 +613,136 @@ fn dry_spheres_on_the_substrate_roll_at_the_bath_temperature_and_do_not_vibrate(
     );
     assert!((lateral * 1.4 - 1.0).abs() < tol, "rolling thermalised at T by the air noise");
     assert!(normal < 0.02, "the normal contact vibration is damped by the dashpot");
+}
+
+/// A sphere resting in a hollow of a hexagonal layer on the substrate: 36
+/// spheres in 6 rows of 6 (centres 50.5 nm apart, 0.5 nm gaps) fill a
+/// periodic 303 nm × 262 nm box, their bottoms 2 nm above the substrate,
+/// and a 37th sits in a hollow 0.5 nm from its three neighbours; the
+/// paper's laws with `[forces.dry]` on, BAOAB with noise at 0.01 ns. The
+/// interface starts 1 nm above the top sphere's bottom and falls at the
+/// paper's 10 mm/s for `fall` \[m\]. Returns the top sphere's number of
+/// wet/dry changes (from its tag at every step), the sum of
+/// [`StepStats::wet_dry_changes`] and the number of dry spheres at the end.
+fn sphere_on_a_layer_leaving_the_film(rewet_depth: f64, fall: f64) -> (usize, usize, usize, bool) {
+    let s = paper();
+    let laws = scenes::laws(&s).unwrap();
+    let a = 2.0 * R + 0.5e-9;
+    let row = 0.5 * 3f64.sqrt() * a;
+    let (lx, ly) = (6.0 * a, 6.0 * row);
+    let z_low = R + 2e-9;
+    let mut p = Particles::new();
+    for j in 0..6 {
+        for i in 0..6 {
+            let x = (i as f64 + 0.5 * (j % 2) as f64 + 0.25) * a;
+            p.push_sphere(Vec3::new(x, (j as f64 + 0.5) * row, z_low), R, &Material::silica(), 0).unwrap();
+        }
+    }
+    // the hollow above the triangle of spheres (2, 2), (3, 2) and (2, 3)
+    let (x0, y0) = ((2.0 + 0.25) * a, 2.5 * row);
+    let z_top = z_low + (a * a - a * a / 3.0).sqrt();
+    p.push_sphere(Vec3::new(x0 + 0.5 * a, y0 + row / 3.0, z_top), R, &Material::silica(), 0).unwrap();
+    let (dt, rate) = (ns(0.01), 10e-3);
+    let mut sim = Scene::new(p, Domain::film(lx, ly).unwrap())
+        .pair(laws.pair)
+        .radial(laws.radial)
+        .wall(laws.wall)
+        .body(laws.vertical)
+        .force(laws.lateral)
+        .interface(ConstantEvaporation::new(z_top - R + 1e-9, rate).unwrap())
+        .integrator(Baoab::new(scenes::langevin(&s).unwrap()))
+        .dt(dt)
+        .seed(3)
+        .rewet_depth(rewet_depth)
+        .start_checks(false)
+        .build()
+        .unwrap();
+    let top = |sim: &Simulation<_, _>| -> (bool, f64) {
+        let k = sim.particles().ids().iter().position(|&i| i == 36).unwrap();
+        (sim.tags()[k].is_dry(), sim.particles().pos()[k].z - R)
+    };
+    let (mut was, mut top_changes, mut counted) = (top(&sim).0, 0, 0);
+    assert!(!was, "the top sphere starts in the liquid");
+    let steps = (fall / (rate * dt)).round() as u64;
+    for _ in 0..steps {
+        sim.step().unwrap();
+        counted += sim.stats().wet_dry_changes;
+        let (now, _) = top(&sim);
+        top_changes += usize::from(now != was);
+        was = now;
+    }
+    let on_top = top(&sim).1 > R;
+    (top_changes, counted, sim.stats().dry, on_top)
+}
+
+/// The interface of a drying film only falls, so a sphere that rests on
+/// others and does not fall back into the liquid leaves it once (here the
+/// interface falls 5 nm, the top sphere's bottom ≈ 3 nm with its layer): one change
+/// from wet to dry. With the re-wetting band of 1 nm
+/// ([`dryfilm::sim::DEFAULT_REWET_DEPTH`]) that is what the engine does; the
+/// lower spheres, pressed onto the substrate under a film 40 nm thick, stay
+/// wet. The control without the band (`rewet_depth` 0, the state a function
+/// of the position alone) flips the top sphere back and forth as its bottom
+/// fluctuates about the interface, and each flip switches its bridges
+/// (5.7 nN each) and its van der Waals constant: the failure this band
+/// removes.
+#[test]
+fn a_sphere_resting_on_others_leaves_the_film_once() {
+    let (changes, counted, dry, on_top) = sphere_on_a_layer_leaving_the_film(dryfilm::sim::DEFAULT_REWET_DEPTH, 5e-9);
+    println!("rewet depth 1 nm: top sphere changed {changes} times; {dry} dry at the end");
+    assert!(on_top, "the top sphere stays on the layer");
+    assert_eq!(changes, 1, "the top sphere emerges once");
+    assert_eq!(counted, 1, "StepStats::wet_dry_changes counts the same change");
+    assert_eq!(dry, 1, "only the top sphere is out of the liquid");
+    let (changes0, counted0, _, _) = sphere_on_a_layer_leaving_the_film(0.0, 5e-9);
+    println!("rewet depth 0: top sphere changed {changes0} times");
+    assert_eq!(counted0, changes0, "only the top sphere changes");
+    assert!(changes0 > 2, "without the band the state flips with the fluctuations ({changes0} changes)");
+}
+
+/// The wet/dry state carries the re-wetting hysteresis, so a checkpoint
+/// must carry it too: a free sphere (no force law, water's drag and
+/// noise) starts with its bottom at a fixed interface (dry) and diffuses;
+/// with a band of 2 nm it stays dry while its bottom is above h − 2 nm. At
+/// the checkpoint its bottom is below the interface (dry by hysteresis
+/// only): the restored simulation has the same state, and continues bit
+/// for bit, where a state taken from the positions would be wet.
+#[test]
+fn a_checkpoint_carries_the_wet_dry_state() {
+    let h = 1e-6;
+    let build = || {
+        let mut p = Particles::new();
+        p.push_sphere(Vec3::new(1e-6, 1e-6, h + R), R, &Material::silica(), 0).unwrap();
+        Scene::new(p, Domain::film(2e-6, 2e-6).unwrap())
+            .interface(ConstantEvaporation::new(h, 0.0).unwrap())
+            .integrator(Baoab::new(Langevin::new(Solvent::water_20c())))
+            .dt(ns(0.01))
+            .seed(5)
+            .rewet_depth(2e-9)
+            .start_checks(false)
+            .build()
+            .unwrap()
+    };
+    let mut a = build();
+    assert!(a.tags()[0].is_dry(), "its bottom at the interface: dry");
+    // first step at which the bottom is below the interface but within the band
+    let mut k = 0;
+    while !(a.particles().pos()[0].z - R < h && a.particles().pos()[0].z - R > h - 2e-9) {
+        a.step().unwrap();
+        k += 1;
+        assert!(k < 100_000, "the sphere never dipped below the interface");
+    }
+    let bottom = a.particles().pos()[0].z - R;
+    println!("step {k}: bottom {:.3} nm below the interface", (h - bottom) * 1e9);
+    assert!(a.tags()[0].is_dry(), "dry by hysteresis");
+    assert!(!dryfilm::sim::is_dry(bottom, h, true), "the position alone says wet");
+    let bytes = a.checkpoint().to_bytes().unwrap();
+    let back = dryfilm::core::Checkpoint::from_bytes(&bytes, "mem").unwrap();
+    let mut b = build();
+    b.restore(&back).unwrap();
+    assert!(b.tags()[0].is_dry(), "the restored sphere is dry, as the running one");
+    a.run_steps(2000).unwrap();
+    b.run_steps(2000).unwrap();
+    assert_eq!(a.particles().pos()[0], b.particles().pos()[0]);
+    assert_eq!(a.tags()[0], b.tags()[0]);
 }

@@ -476,6 +476,11 @@ fn invalid_cases() -> Vec<(&'static str, Edit, &'static str)> {
             "`forces.dry.air_mean_free_path_nm` = inf: must be in (0, 1e6] nm",
         ),
         (
+            "dry.rewet_depth_nm",
+            |s| s.forces.dry.rewet_depth_nm = -1.0,
+            "`forces.dry.rewet_depth_nm` = -1: must be in [0, 100] nm and finite",
+        ),
+        (
             "bridges need a wetting liquid",
             |s| s.forces.capillary.contact_angle_deg = 95.0,
             "`forces.capillary.contact_angle_deg` = 95: capillary bridges (forces.dry.bridges) need a wetting liquid",
@@ -565,6 +570,7 @@ fn dry_section_defaults_switches_and_warnings() {
     assert_eq!((y.hamaker_j, y.hamaker_substrate_j, y.h_min_nm), (6.5e-20, 6.5e-20, 0.165));
     assert_eq!((y.relative_humidity, y.bridge_volume_nm3), (0.5, None));
     assert_eq!((y.air_viscosity_pa_s, y.air_mean_free_path_nm), (1.81e-5, 68.0));
+    assert_eq!((y.rewet_depth_nm, y.rewet_depth()), (1.0, 1e-9));
     assert_eq!(m.forces.contact.tangential, dryfilm_io::scene::TangentialModel::Mdr);
     // SI getters
     let air = y.air(293.15).unwrap();
@@ -627,6 +633,9 @@ fn dry_section_defaults_switches_and_warnings() {
     assert!(warn(|s| s.forces.dry.bridge_volume_nm3 = Some(3000.0)).is_empty());
     assert!(warn(|s| s.forces.dry.air_mean_free_path_nm = 5.0).contains(&"forces.dry.air_mean_free_path_nm".into()));
     assert!(warn(|s| s.forces.dry.air_viscosity_pa_s = 1e-6).contains(&"forces.dry.air_viscosity_Pa_s".into()));
+    // a band below 0.5 nm lets spheres flip with their fluctuations (docs/physics.md)
+    assert!(warn(|s| s.forces.dry.rewet_depth_nm = 0.1).contains(&"forces.dry.rewet_depth_nm".into()));
+    assert!(warn(|s| s.forces.dry.rewet_depth_nm = 2.0).is_empty());
     assert!(warn(|s| {
         s.forces.dry.enabled = false;
         s.forces.dry.relative_humidity = 0.99;

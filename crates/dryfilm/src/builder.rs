@@ -60,6 +60,8 @@ pub(crate) struct Common {
     /// The advisor's view of the early phase ([`Scene::check_early_dt`]).
     pub(crate) early_advisor: Option<AdvisorInput>,
     pub(crate) start_checks: bool,
+    /// Re-wetting depth of [`crate::sim::next_dry`] \[m\].
+    pub(crate) rewet_depth: f64,
 }
 
 impl Scene {
@@ -82,6 +84,7 @@ impl Scene {
                 advisor: None,
                 early_advisor: None,
                 start_checks: true,
+                rewet_depth: crate::sim::DEFAULT_REWET_DEPTH,
             },
             laws: Forces::new(),
             integrator: Baoab::default(),
@@ -190,6 +193,17 @@ impl<F, I> Scene<F, I> {
         self.common.max_overlap_ratio = ratio;
         self
     }
+    /// Re-wetting depth \[m\] of the spheres' wet/dry state
+    /// ([`next_dry`](crate::sim::next_dry)): a dry sphere is wet again only
+    /// once its bottom is this far below the interface (default
+    /// [`DEFAULT_REWET_DEPTH`](crate::sim::DEFAULT_REWET_DEPTH), 1 nm; 0
+    /// makes the state a function of the position alone, which flips at
+    /// every fluctuation across the interface).
+    #[must_use]
+    pub fn rewet_depth(mut self, depth: f64) -> Self {
+        self.common.rewet_depth = depth;
+        self
+    }
     /// Reference diameter d \[m\] for h/d (default: mean diameter).
     #[must_use]
     pub fn diameter(mut self, d: f64) -> Self {
@@ -247,6 +261,7 @@ impl<F: ForceSet, I: SphereIntegrator> Scene<F, I> {
             check_positive("early dt above h/d [-]", x)?;
         }
         check_positive("max_overlap_ratio [-]", c.max_overlap_ratio)?;
+        check_non_negative("rewet_depth [m]", c.rewet_depth)?;
         let n = c.particles.len();
         let mean_d = if n > 0 { 2.0 * c.particles.radius().iter().sum::<f64>() / n as f64 } else { 1.0 };
         let diameter = check_positive("diameter [m]", c.diameter.unwrap_or(mean_d))?;
@@ -323,6 +338,7 @@ impl<F: ForceSet, I: SphereIntegrator> Scene<F, I> {
                 max_overlap_ratio: c.max_overlap_ratio,
                 diameter,
                 skin,
+                rewet_depth: c.rewet_depth,
                 warnings,
                 recommended_dt,
             },

@@ -80,6 +80,7 @@ impl Scene<FilmForces, AnyIntegrator> {
             .seed(file.run.seed)
             .threads(file.run.threads)
             .diameter(file.diameter())
+            .rewet_depth(file.forces.dry.rewet_depth())
             .start_checks(false)
             .check_dt(scenes::advisor_input(file)?, DtPolicy::Error)
             .interface(file.interface_law()?);

@@ -42,23 +42,57 @@ pub const SORT_EVERY_STEPS: u64 = 1000;
 /// Spheres per task of the parallel sphere pass.
 const SPHERES_PER_TASK: usize = 256;
 
+/// Default re-wetting depth of [`next_dry`] \[m\]: 1 nm (docs/physics.md,
+/// "Dry spheres": the smallest depth at which a sphere leaving the film
+/// switches once, measured on the paper's scenes).
+pub const DEFAULT_REWET_DEPTH: f64 = 1e-9;
+
 /// The wet/dry state of a sphere whose bottom z − r \[m\] is at that height
-/// above the substrate, under a film of thickness `h` \[m\]: dry when the
-/// bottom is at or above the interface. Over a substrate the bottom is
+/// above the substrate, under a film of thickness `h` \[m\], for a sphere
+/// that was wet: dry when the bottom is at or above the interface
+/// ([`next_dry`] with `was_dry = false`). Over a substrate the bottom is
 /// taken at the substrate when the sphere is pressed into it (z − r < 0, a
 /// Hertz overlap): the liquid ends at the substrate, so at h = 0 (the film
-/// gone) every sphere is dry, and a sphere resting on the substrate does
-/// not flip between wet and dry with its contact vibration as the film
-/// vanishes.
+/// gone) every sphere is dry.
 #[inline(always)]
 #[must_use]
 pub fn is_dry(bottom: f64, h: f64, substrate: bool) -> bool {
-    if substrate {
-        bottom.max(0.0) >= h
+    next_dry(false, bottom, h, substrate, 0.0)
+}
+
+/// The wet/dry state of a sphere at this step from its state at the last
+/// one (`was_dry`), its bottom z − r \[m\] and the film thickness `h` \[m\]:
+///
+/// * a wet sphere becomes dry when its bottom is at or above the interface
+///   (emergence: the film has receded below it);
+/// * a dry sphere becomes wet again only when its bottom is more than
+///   `rewet_depth` \[m\] below the interface (it has fallen back into the
+///   liquid).
+///
+/// Over a substrate the bottom is taken at the substrate when the sphere is
+/// pressed into it ([`is_dry`]). The band of width `rewet_depth` is a
+/// hysteresis: without it (`rewet_depth` = 0) a sphere whose bottom
+/// fluctuates about the interface by thermal motion or contact vibration
+/// flips state at every crossing, hundreds of times per sphere, and each
+/// flip switches its capillary bridges (≈ 5.7 nN), its van der Waals
+/// constant and its drag on and off: the film heats (docs/physics.md, "Dry
+/// spheres"). The state a sphere reaches is idempotent: applying the rule
+/// twice at the same position gives the same state.
+#[inline(always)]
+#[must_use]
+pub fn next_dry(was_dry: bool, bottom: f64, h: f64, substrate: bool, rewet_depth: f64) -> bool {
+    let b = if substrate { bottom.max(0.0) } else { bottom };
+    if was_dry {
+        b >= h - rewet_depth
     } else {
-        bottom >= h
+        b >= h
     }
 }
+
+/// Key of the spheres' wet/dry states in [`Checkpoint::extra`]: one byte per
+/// sphere in storage order, 1 dry, 0 wet (the state carries the hysteresis
+/// of [`next_dry`], so positions alone do not restore it).
+pub const CHECKPOINT_DRY_KEY: &str = "dry_state";
 
 /// History type of a force set's pair laws.
 pub type PairHistory<F> = <<F as ForceSet>::Pair as PairForce>::History;
@@ -76,8 +110,11 @@ pub struct StepStats {
     pub contacts: usize,
     /// Number of spheres touching the substrate.
     pub wall_contacts: usize,
-    /// Number of dry spheres (out of the liquid: [`is_dry`]).
+    /// Number of dry spheres (out of the liquid: [`next_dry`]).
     pub dry: usize,
+    /// Number of spheres that changed between wet and dry at this step
+    /// (either way; a sphere leaving the film once counts once).
+    pub wet_dry_changes: usize,
     /// First sphere (by storage order) whose state is not finite or lies below the substrate.
     pub bad: Option<(u32, BadState)>,
 }
@@ -119,6 +156,8 @@ pub(crate) struct Settings {
     pub(crate) max_overlap_ratio: f64,
     pub(crate) diameter: f64,
     pub(crate) skin: f64,
+    /// Re-wetting depth of [`next_dry`] \[m\].
+    pub(crate) rewet_depth: f64,
     pub(crate) warnings: Vec<String>,
     pub(crate) recommended_dt: Option<f64>,
 }
@@ -142,6 +181,8 @@ pub struct Simulation<F: ForceSet, I: SphereIntegrator> {
     max_overlap_ratio: f64,
     diameter: f64,
     skin: f64,
+    /// Re-wetting depth of [`next_dry`] \[m\].
+    rewet_depth: f64,
     step: u64,
     time: f64,
     force: Vec<Vec3>,
@@ -174,6 +215,7 @@ struct PassStats {
     worst: usize,
     wall_contacts: usize,
     dry: usize,
+    changes: usize,
     bad: Option<(usize, BadState)>,
     /// Some sphere moved more than skin/2 since the last list build (or its
     /// displacement is NaN).
@@ -181,7 +223,8 @@ struct PassStats {
 }
 
 impl PassStats {
-    const EMPTY: Self = Self { max_ov: 0.0, worst: usize::MAX, wall_contacts: 0, dry: 0, bad: None, moved: false };
+    const EMPTY: Self =
+        Self { max_ov: 0.0, worst: usize::MAX, wall_contacts: 0, dry: 0, changes: 0, bad: None, moved: false };
     /// `a` holds the spheres before `b`'s; ties keep `a`'s sphere.
     fn merge(a: Self, b: Self) -> Self {
         let (max_ov, worst) = if b.max_ov > a.max_ov { (b.max_ov, b.worst) } else { (a.max_ov, a.worst) };
@@ -190,6 +233,7 @@ impl PassStats {
             worst,
             wall_contacts: a.wall_contacts + b.wall_contacts,
             dry: a.dry + b.dry,
+            changes: a.changes + b.changes,
             bad: a.bad.or(b.bad),
             moved: a.moved | b.moved,
         }
@@ -271,6 +315,8 @@ struct PassInput<'a, F: ForceSet, I: SphereIntegrator> {
     all_coeff: bool,
     dt: f64,
     dt_hist: f64,
+    /// Re-wetting depth of [`next_dry`] \[m\].
+    rewet_depth: f64,
     /// (skin/2)² \[m²\]: a larger displacement since the last build rebuilds the lists.
     max_disp2: f64,
 }
@@ -304,8 +350,9 @@ impl<F: ForceSet, I: SphereIntegrator> PassInput<'_, F, I> {
                 c.pos[k] = self.domain.wrap(c.pos[k]);
             }
             let pos = c.pos[k];
-            let dry = is_dry(pos.z - radius, h, has_substrate);
+            let dry = next_dry(c.tags[k].is_dry(), pos.z - radius, h, has_substrate, self.rewet_depth);
             let tag = Tag::new(self.species[g], dry);
+            st.changes += usize::from(dry != c.tags[k].is_dry());
             if tag != c.tags[k] || self.all_coeff {
                 let f = self.integrator.langevin().friction(radius, dry);
                 c.coeff[k] = self.integrator.coefficients(mass, inertia, f, self.dt);
@@ -389,6 +436,7 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
             max_overlap_ratio: s.max_overlap_ratio,
             diameter: s.diameter,
             skin: s.skin,
+            rewet_depth: s.rewet_depth,
             step: 0,
             time: 0.0,
             force: vec![Vec3::ZERO; n],
@@ -546,6 +594,7 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
         }
         c.many_state = self.laws.many_laws().save_state();
         c.dt_epoch = self.dt_epoch;
+        c.extra.insert(CHECKPOINT_DRY_KEY.into(), self.tags.iter().map(|t| u8::from(t.is_dry())).collect());
         c
     }
 
@@ -601,6 +650,17 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
                 ),
             ));
         }
+        if let Some(d) = c.extra.get(CHECKPOINT_DRY_KEY) {
+            if d.len() != n || d.iter().any(|&b| b > 1) {
+                return Err(Error::malformed(
+                    "checkpoint",
+                    format!(
+                        "`{CHECKPOINT_DRY_KEY}` holds {} bytes for {n} particles: need one per particle, each 0 (wet) or 1 (dry)",
+                        d.len()
+                    ),
+                ));
+            }
+        }
         if let Err(e) = self.laws.many_laws_mut().load_state(&c.many_state) {
             self.laws.many_laws_mut().invalidate();
             return Err(e);
@@ -619,7 +679,13 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
         self.radial_list = RadialList::new(self.skin)?;
         self.ref_pos = self.particles.pos().to_vec();
         self.lists_stale = true;
-        self.tags = vec![Tag::default(); n];
+        // the wet/dry states as saved (hysteresis: positions alone do not
+        // give them); a checkpoint without them starts from wet spheres, so
+        // that the rule's first application is the stateless one
+        self.tags = match c.extra.get(CHECKPOINT_DRY_KEY) {
+            Some(d) => (0..n).map(|k| Tag::new(self.particles.species()[k], d[k] != 0)).collect(),
+            None => vec![Tag::default(); n],
+        };
         self.coeff = vec![Default::default(); n];
         self.stats = StepStats::default();
         if !c.list_reference.is_empty() {
@@ -669,13 +735,14 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
     }
 
     /// Recomputes every sphere's tag and integrator coefficients from the
-    /// current positions (after a restore).
+    /// current positions and the restored wet/dry states (after a restore).
     fn refresh_tags(&mut self) {
         let h = self.interface.height(self.time);
         let p = &self.particles;
         let l = *self.integrator.langevin();
         for k in 0..p.len() {
-            let dry = is_dry(p.pos()[k].z - p.radius()[k], h, self.domain.has_substrate());
+            let bottom = p.pos()[k].z - p.radius()[k];
+            let dry = next_dry(self.tags[k].is_dry(), bottom, h, self.domain.has_substrate(), self.rewet_depth);
             self.tags[k] = Tag::new(p.species()[k], dry);
             let f = l.friction(p.radius()[k], dry);
             self.coeff[k] = self.integrator.coefficients(p.mass()[k], p.inertia()[k], f, self.dt);
@@ -876,6 +943,7 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
                 all_coeff,
                 dt,
                 dt_hist,
+                rewet_depth: self.rewet_depth,
                 max_disp2: 0.25 * self.skin * self.skin,
             };
             let chunk = Chunk {
@@ -895,6 +963,7 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
         let mut stats = StepStats {
             wall_contacts: pass.wall_contacts,
             dry: pass.dry,
+            wet_dry_changes: pass.changes,
             bad: pass.bad.map(|(k, what)| (self.particles.ids()[k], what)),
             ..StepStats::default()
         };
@@ -1039,5 +1108,52 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{is_dry, next_dry};
+
+    /// The rule of [`next_dry`] at the edges of its band, written out: h = 10
+    /// nm, band 1 nm.
+    #[test]
+    fn wet_dry_rule_has_a_band_of_the_rewet_depth() {
+        let (h, d) = (10e-9, 1e-9);
+        // a wet sphere dries when its bottom reaches the interface, not before
+        assert!(!next_dry(false, h - 1e-12, h, false, d));
+        assert!(next_dry(false, h, h, false, d));
+        // a dry one stays dry down to h − d and is wet below
+        assert!(next_dry(true, h - 0.999e-9, h, false, d));
+        assert!(next_dry(true, h - d, h, false, d));
+        assert!(!next_dry(true, h - 1.001e-9, h, false, d));
+        // no band: the position alone
+        for b in [h - 1e-12, h, h + 1e-12] {
+            assert_eq!(next_dry(true, b, h, false, 0.0), b >= h);
+            assert_eq!(next_dry(false, b, h, false, 0.0), is_dry(b, h, false));
+        }
+        // over a substrate a sphere pressed into it counts with its bottom at 0:
+        // wet under any film, dry once the film is gone
+        assert!(!next_dry(false, -0.05e-9, 1e-12, true, d));
+        assert!(next_dry(false, -0.05e-9, 0.0, true, d));
+        assert!(next_dry(false, -0.05e-9, 0.0, false, d) == (-0.05e-9 >= 0.0));
+        // NaN (an unstable state) is wet
+        assert!(!next_dry(false, f64::NAN, h, true, d) && !next_dry(true, f64::NAN, h, true, d));
+    }
+
+    /// Applying the rule twice at one position gives the state of once: an
+    /// evaluation without a step (a new dt, a restore) changes nothing.
+    #[test]
+    fn wet_dry_rule_is_idempotent() {
+        let h = 10e-9;
+        for k in -40..=40 {
+            let b = h + f64::from(k) * 0.05e-9;
+            for d in [0.0, 0.5e-9, 1e-9, 3e-9] {
+                for was in [false, true] {
+                    let once = next_dry(was, b, h, true, d);
+                    assert_eq!(next_dry(once, b, h, true, d), once, "bottom {b:e}, band {d:e}, was {was}");
+                }
+            }
+        }
     }
 }

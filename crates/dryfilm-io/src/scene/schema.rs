@@ -486,10 +486,11 @@ impl Default for BrownianSection {
     }
 }
 
-/// `[forces.dry]`: the laws of spheres out of the liquid. A sphere is dry
-/// when its bottom is at or above the interface (z − r ≥ h; max(z − r, 0) ≥ h
-/// over a substrate, so all are dry once the film is gone), wet while it
-/// touches or is in the liquid; a pair is dry when one of its members is.
+/// `[forces.dry]`: the laws of spheres out of the liquid. A sphere becomes
+/// dry when its bottom reaches the interface (z − r ≥ h; max(z − r, 0) ≥ h
+/// over a substrate, so all are dry once the film is gone) and is wet again
+/// once its bottom is `rewet_depth_nm` below it; a pair is dry when one of
+/// its members is.
 /// The paper does not model this state; these laws are our choice
 /// (docs/physics.md, "Dry spheres"). With `enabled = false` a dry sphere
 /// keeps every liquid law (the behaviour before this section existed).
@@ -536,6 +537,12 @@ pub struct DrySection {
     /// Mean free path of the air molecules λ \[nm\], in (0, 1e6]
     /// (default 68, 20 °C and 1 atm).
     pub air_mean_free_path_nm: f64,
+    /// Re-wetting depth \[nm\], in \[0, 100\] (default 1): a dry sphere is
+    /// wet again only once its bottom is this far below the interface, so
+    /// that a sphere whose bottom fluctuates about the receding interface
+    /// changes state once, not at every crossing (docs/physics.md, "Dry
+    /// spheres"). 0: the state follows the position alone.
+    pub rewet_depth_nm: f64,
 }
 
 impl Default for DrySection {
@@ -553,6 +560,7 @@ impl Default for DrySection {
             bridge_volume_nm3: None,
             air_viscosity_pa_s: 1.81e-5,
             air_mean_free_path_nm: 68.0,
+            rewet_depth_nm: 1.0,
         }
     }
 }
@@ -561,6 +569,11 @@ impl DrySection {
     /// The air of dry spheres at `temperature` \[K\] (SI).
     pub fn air(&self, temperature: f64) -> Result<dryfilm_core::Air> {
         dryfilm_core::Air::new(self.air_viscosity_pa_s, nm(self.air_mean_free_path_nm), temperature)
+    }
+    /// Re-wetting depth \[m\] (`rewet_depth_nm`).
+    #[must_use]
+    pub fn rewet_depth(&self) -> f64 {
+        nm(self.rewet_depth_nm)
     }
     /// Dry van der Waals gap clamp \[m\].
     #[must_use]

@@ -334,6 +334,18 @@ impl SceneFile {
                 "air at 1 atm: 68 nm (the Cunningham fit holds at any Knudsen number)",
             );
         }
+        if c.closed("forces.dry.rewet_depth_nm", y.rewet_depth_nm, 0.0, 100.0, "in [0, 100] nm and finite") && y.enabled
+        {
+            c.usual(
+                "forces.dry.rewet_depth_nm",
+                y.rewet_depth_nm,
+                0.5,
+                10.0,
+                "0.5 to 10 nm",
+                "below 0.5 nm spheres at the receding interface flip between wet and dry; above 10 nm a sphere \
+                 that falls back into the film stays dry",
+            );
+        }
         let theta = f.capillary.contact_angle_deg;
         if bridges && theta.is_finite() && theta >= 90.0 {
             c.err(

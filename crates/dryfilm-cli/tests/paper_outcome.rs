@@ -102,11 +102,12 @@ fn paper_monolayer_ends_as_a_monolayer() {
     );
 }
 
-/// Ignored because it **fails** today (not for its cost, ≈ 2 min): on this
-/// box, seed 1, 31 of the 53 spheres above layer 1 end in layer 2 (58 %,
-/// layers 30 / 31 / 16, 6 unsupported) and the lower layer's IOF is 0.0
-/// against 0.03 above: the dry-sphere laws do not yet give the paper's
-/// double layer (issue 12, docs/validation.md "Bilayer"). Run it with
+/// Ignored because it **fails** today (not for its cost, ≈ 1.5 min): on
+/// this box, seed 1, 32 of the 51 spheres above layer 1 end in layer 2
+/// (63 %, layers 32 / 32 / 10, 9 unsupported; the lower layer's IOF 0.03
+/// against 0.0 above; measured 24 Dec 2026 with the re-wetting band, the
+/// same counts without it): the dry-sphere laws do not yet give the
+/// paper's double layer (issue 12, docs/validation.md "Bilayer"). Run it with
 /// `cargo test --release -p dryfilm-cli --test paper_outcome -- --ignored`;
 /// un-ignore it when the bilayer is reproduced.
 #[test]

@@ -5,7 +5,8 @@
 //! number of wet/dry changes, how many spheres ever changed, the largest
 //! count of one sphere, the median kinetic temperature over the late phase
 //! (h/d ≤ 1) and the number of steps sampled hotter than 1000 K there
-//! (one sample every 100 steps), and the final layer counts.
+//! (one sample every 100 steps), the final layer counts, and how many of
+//! the lateral capillary force's evaluations searched afresh.
 //!
 //! Run: `cargo run --release -p dryfilm --example wet_dry -- scene.toml 0 0.5 1 2`
 //! (the depths in nm; docs/physics.md, "Dry spheres", has the figures).
@@ -26,7 +27,7 @@ fn main() -> Result<()> {
         std::process::exit(2);
     };
     let file = SceneFile::load(path)?;
-    println!("depth_nm changes spheres_changed max_per_sphere median_T_late_K samples_over_1000K layer1 layer2 layer3+ suspended");
+    println!("depth_nm changes spheres_changed max_per_sphere median_T_late_K samples_over_1000K layer1 layer2 layer3+ suspended lateral_searches");
     for d in depths {
         let depth: f64 = d.parse().map_err(|_| Error::invalid("depth [nm]", f64::NAN, "a number"))?;
         let mut scene = FilmScene::from_file(&file)?.rewet_depth(nm(depth)).threads(1);
@@ -65,8 +66,9 @@ fn main() -> Result<()> {
         let l = assign_layers(p.pos(), p.radius(), &file.domain()?, &LayerOptions::default())?;
         let count = |k: usize| l.layers.get(k).map_or(0, |x| x.len());
         let upper: usize = l.layers.iter().skip(2).map(Vec::len).sum();
+        let searches = sim.laws().many.as_ref().map_or(0, |lat| lat.rebuilds());
         println!(
-            "{depth} {changes} {} {} {median:.0} {hot} {} {} {upper} {}",
+            "{depth} {changes} {} {} {median:.0} {hot} {} {} {upper} {} {searches}",
             per.len(),
             per.values().max().copied().unwrap_or(0),
             count(0),

@@ -45,11 +45,13 @@ pub struct Body {
     pub omega: Vec3,
     /// Species (material index).
     pub species: u16,
-    /// Out of the liquid: the sphere's bottom is at or above the gas–liquid
+    /// Out of the liquid: the sphere's bottom has reached the gas–liquid
     /// interface, z − r ≥ h, the bottom taken at the substrate for a sphere
-    /// pressed into it: max(z − r, 0) ≥ h, so every sphere is dry at h = 0
-    /// (set by the engine every step; `false`, wet,
-    /// without an interface). Laws that do not model the dry state ignore it.
+    /// pressed into it: max(z − r, 0) ≥ h, so every sphere is dry at h = 0;
+    /// a dry sphere is wet again once its bottom is a re-wetting depth
+    /// (1 nm by default) below the interface (set by the engine every step,
+    /// `dryfilm::sim::next_dry`; `false`, wet, without an interface). Laws
+    /// that do not model the dry state ignore it.
     pub dry: bool,
 }
 

@@ -623,7 +623,9 @@ fn dry_spheres_on_the_substrate_roll_at_the_bath_temperature_and_do_not_vibrate(
 /// interface starts 1 nm above the top sphere's bottom and falls at the
 /// paper's 10 mm/s for `fall` \[m\]. Returns the top sphere's number of
 /// wet/dry changes (from its tag at every step), the sum of
-/// [`StepStats::wet_dry_changes`] and the number of dry spheres at the end.
+/// [`StepStats::wet_dry_changes`], the number of dry spheres at the end,
+/// and whether the top sphere still rests above the layer (its bottom
+/// higher than a radius).
 fn sphere_on_a_layer_leaving_the_film(rewet_depth: f64, fall: f64) -> (usize, usize, usize, bool) {
     let s = paper();
     let laws = scenes::laws(&s).unwrap();
@@ -677,8 +679,8 @@ fn sphere_on_a_layer_leaving_the_film(rewet_depth: f64, fall: f64) -> (usize, us
 
 /// The interface of a drying film only falls, so a sphere that rests on
 /// others and does not fall back into the liquid leaves it once (here the
-/// interface falls 5 nm, the top sphere's bottom ≈ 3 nm with its layer): one change
-/// from wet to dry. With the re-wetting band of 1 nm
+/// interface falls 5 nm past the top sphere's bottom): one change from wet
+/// to dry. With the re-wetting band of 1 nm
 /// ([`dryfilm::sim::DEFAULT_REWET_DEPTH`]) that is what the engine does; the
 /// lower spheres, pressed onto the substrate under a film 40 nm thick, stay
 /// wet. The control without the band (`rewet_depth` 0, the state a function

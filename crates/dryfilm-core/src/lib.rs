@@ -45,6 +45,6 @@ pub use force::{
 };
 pub use interface::{ConstantEvaporation, InterfaceLaw, InterfaceState, NoInterface, TabulatedInterface};
 pub use lanes::{Lanes, Scalar4};
-pub use material::{Air, Material, Solvent, DRY_VDW_CUTOFF, SILICA_AIR_SILICA_HAMAKER};
+pub use material::{Air, Material, Solvent, DEFAULT_REWET_DEPTH, DRY_VDW_CUTOFF, SILICA_AIR_SILICA_HAMAKER};
 pub use particles::{KinematicsMut, ParticleId, Particles};
 pub use radial::{Central, RadialForce, RadialLanes, RadialPair, Tag};

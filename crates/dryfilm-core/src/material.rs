@@ -127,6 +127,13 @@ impl Default for Solvent {
 /// (about 8× the silica–water–silica 0.8e-20 J of the wet default).
 pub const SILICA_AIR_SILICA_HAMAKER: f64 = 6.5e-20;
 
+/// Default re-wetting depth of a dry sphere, 1 nm \[m\]: a sphere that has
+/// left the liquid is wet again only once its bottom is this far below the
+/// interface (`dryfilm::sim::next_dry`; docs/physics.md, "Dry spheres":
+/// the smallest of 0.5, 1 and 2 nm at which every sphere leaving the
+/// paper's films changes state once, measured).
+pub const DEFAULT_REWET_DEPTH: f64 = 1e-9;
+
 /// Cut-off (contact) distance of the dry van der Waals force, D₀ = 0.165 nm
 /// (Israelachvili, *Intermolecular and Surface Forces*, 3rd ed., §13.6: the
 /// "universal" D₀ for which A/(24πD₀²) gives measured surface energies) \[m\]:

@@ -5,7 +5,7 @@
 //!
 //! 1. **Sphere pass** (one parallel region): for each sphere, the
 //!    integrator's phase 1 with the forces of the current state, the wrap
-//!    into the box, the sphere's new wet/dry [`Tag`] ([`is_dry`]) and,
+//!    into the box, the sphere's new wet/dry [`Tag`] ([`next_dry`]) and,
 //!    when it changed, its integrator coefficients (friction of the new
 //!    medium), its displacement since the last neighbour-list build, the
 //!    wall and body laws (which start the new force), and the instability
@@ -42,10 +42,9 @@ pub const SORT_EVERY_STEPS: u64 = 1000;
 /// Spheres per task of the parallel sphere pass.
 const SPHERES_PER_TASK: usize = 256;
 
-/// Default re-wetting depth of [`next_dry`] \[m\]: 1 nm (docs/physics.md,
-/// "Dry spheres": the smallest depth at which a sphere leaving the film
-/// switches once, measured on the paper's scenes).
-pub const DEFAULT_REWET_DEPTH: f64 = 1e-9;
+/// Default re-wetting depth of [`next_dry`] \[m\] (defined in
+/// `dryfilm-core`, shared with the scene files' default).
+pub use dryfilm_core::DEFAULT_REWET_DEPTH;
 
 /// The wet/dry state of a sphere whose bottom z − r \[m\] is at that height
 /// above the substrate, under a film of thickness `h` \[m\], for a sphere

@@ -560,7 +560,7 @@ impl Default for DrySection {
             bridge_volume_nm3: None,
             air_viscosity_pa_s: 1.81e-5,
             air_mean_free_path_nm: 68.0,
-            rewet_depth_nm: 1.0,
+            rewet_depth_nm: dryfilm_core::DEFAULT_REWET_DEPTH / nm(1.0),
         }
     }
 }

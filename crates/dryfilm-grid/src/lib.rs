@@ -49,8 +49,10 @@ mod cells;
 mod minimg;
 mod radial;
 pub mod simd;
+pub mod slots;
 mod verlet;
 
 pub use cells::{spatial_order, CellGrid, GridQuery};
 pub use radial::{radial_pair_force, RadialList};
+pub use slots::{SlotStore, SlotsMut, SLOT_BLOCK};
 pub use verlet::{PairList, PairStats};

@@ -3,6 +3,7 @@
 
 use crate::cells::CellGrid;
 use crate::minimg::MinImage;
+use crate::slots::{SlotStore, SlotsMut, SLOT_BLOCK};
 use dryfilm_core::{
     pair_key, Body, Domain, Error, History, PairForce, PairGeom, PairOut, ParticleId, Particles, Result, Tag, Vec3,
 };
@@ -132,7 +133,10 @@ struct Built {
 /// whenever the pair's gap exceeds the law's cutoff, carried across rebuilds
 /// and storage reordering by the pair's stable-id key
 /// ([`dryfilm_core::pair_key`]); histories of pairs that leave the list are
-/// dropped. A zero-sized `H` (stateless laws) stores and copies nothing.
+/// dropped. Only the pairs within the cutoff hold a stored history (a
+/// [`SlotStore`]: 4 bytes per listed pair, the history only for those in
+/// range), so a large history costs memory per contact, not per listed
+/// pair. A zero-sized `H` (stateless laws) stores and copies nothing.
 #[derive(Debug, Clone)]
 pub struct PairList<H: History> {
     skin: f64,
@@ -140,13 +144,13 @@ pub struct PairList<H: History> {
     invalid: bool,
     /// Listed pairs (i, j) as storage indices, i = smaller stable id.
     pairs: Vec<[u32; 2]>,
-    /// History per listed pair.
-    hist: Vec<H>,
-    /// Per listed pair: the history may differ from `Default` (it was
-    /// evaluated since its last reset). Resets skip the pairs that are not
-    /// live, so a large history (the MDR springs: 200 bytes) is not rewritten
-    /// every step for every pair out of contact.
-    live: Vec<bool>,
+    /// History per listed pair (items: pairs; owners: the pair's smaller
+    /// storage index). Only the pairs evaluated since their last reset hold
+    /// a slot, so a large history (the MDR springs: 200 bytes) costs memory
+    /// per pair in range, not per listed pair.
+    hist: SlotStore<H>,
+    /// `Default`, for [`history`](PairList::history) of a pair without a slot.
+    zero: H,
     /// Histories set by `set_histories` whose pairs are not (yet) listed, sorted by key.
     pending: Vec<(u64, H)>,
     /// Positions at the last build \[m\].
@@ -279,7 +283,7 @@ fn run_chunks<P: PairForce>(
     ctx: &Ctx<'_, P>,
     c0: usize,
     c1: usize,
-    hist: (&mut [P::History], &mut [bool]),
+    hist: SlotsMut<'_, P::History>,
     force: &mut [Vec3],
     torque: &mut [Vec3],
     scratch: &mut [ChunkScratch],
@@ -288,26 +292,21 @@ fn run_chunks<P: PairForce>(
         return chunk_kernel(ctx, c0, hist, force, torque, &mut scratch[0]);
     }
     let cm = (c0 + c1) / 2;
-    let row = |c: usize| ctx.row_start[(c * ctx.chunk).min(ctx.n)] as usize;
-    let split = row(cm) - row(c0);
-    let (h0, h1) = hist.0.split_at_mut(split);
-    let (l0, l1) = hist.1.split_at_mut(split);
+    // chunks are whole blocks of the slot store (`chunk` is a multiple of SLOT_BLOCK)
+    let (h0, h1) = hist.split(ctx.row_start[cm * ctx.chunk] as usize, cm * ctx.chunk);
     let (f0, f1) = force.split_at_mut((cm - c0) * ctx.chunk);
     let (t0, t1) = torque.split_at_mut((cm - c0) * ctx.chunk);
     let (s0, s1) = scratch.split_at_mut(cm - c0);
-    let (a, b) =
-        rayon::join(|| run_chunks(ctx, c0, cm, (h0, l0), f0, t0, s0), || run_chunks(ctx, cm, c1, (h1, l1), f1, t1, s1));
+    let (a, b) = rayon::join(|| run_chunks(ctx, c0, cm, h0, f0, t0, s0), || run_chunks(ctx, cm, c1, h1, f1, t1, s1));
     StatAcc::merge(a, b)
 }
 
-/// Resets the live histories of the pairs `range` to `Default`.
+/// Resets the histories of the chunk's pairs `range` (chunk-local indices;
+/// the chunk's first pair is pair `k0`) to `Default`.
 #[inline]
-fn reset_live<H: History>(hist: &mut [H], live: &mut [bool], range: std::ops::Range<usize>) {
-    for (h, l) in hist[range.clone()].iter_mut().zip(&mut live[range]) {
-        if *l {
-            *h = H::default();
-            *l = false;
-        }
+fn reset_range<H: History>(hist: &mut SlotsMut<'_, H>, pairs: &[[u32; 2]], k0: usize, range: std::ops::Range<usize>) {
+    for li in range {
+        hist.release(k0 + li, pairs[li][0].min(pairs[li][1]) as usize);
     }
 }
 
@@ -318,7 +317,7 @@ fn reset_live<H: History>(hist: &mut [H], live: &mut [bool], range: std::ops::Ra
 fn chunk_kernel<P: PairForce>(
     ctx: &Ctx<'_, P>,
     c: usize,
-    (hist, live): (&mut [P::History], &mut [bool]),
+    mut hist: SlotsMut<'_, P::History>,
     force: &mut [Vec3],
     torque: &mut [Vec3],
     scratch: &mut ChunkScratch,
@@ -349,12 +348,18 @@ fn chunk_kernel<P: PairForce>(
     for &li in cand[..m].iter().rev() {
         let li = li as usize;
         if keep_hist {
-            reset_live(hist, live, li + 1..next);
+            reset_range(&mut hist, pairs, k0, li + 1..next);
         }
         next = li;
         let pair = pairs[li];
-        let evaluated = eval_pair(ctx.law, ctx.cutoff, &ctx.mi, &ctx.v, pair, &mut hist[li], ctx.dt);
-        live[li] = evaluated.is_some();
+        let evaluated = if keep_hist {
+            hist.with(k0 + li, pair[0].min(pair[1]) as usize, |h| {
+                let e = eval_pair(ctx.law, ctx.cutoff, &ctx.mi, &ctx.v, pair, h, ctx.dt);
+                (e.is_some(), e)
+            })
+        } else {
+            eval_pair(ctx.law, ctx.cutoff, &ctx.mi, &ctx.v, pair, &mut P::History::default(), ctx.dt)
+        };
         if let Some((o, gap)) = evaluated {
             let (a, b) = (pair[0] as usize, pair[1] as usize);
             st.add(k0 + li, gap, ctx.v.radius[a], ctx.v.radius[b]);
@@ -369,7 +374,7 @@ fn chunk_kernel<P: PairForce>(
         }
     }
     if keep_hist {
-        reset_live(hist, live, 0..next);
+        reset_range(&mut hist, pairs, k0, 0..next);
     }
     st
 }
@@ -384,8 +389,8 @@ impl<H: History> PairList<H> {
             built: None,
             invalid: true,
             pairs: Vec::new(),
-            hist: Vec::new(),
-            live: Vec::new(),
+            hist: SlotStore::default(),
+            zero: H::default(),
             pending: Vec::new(),
             ref_pos: Vec::new(),
             ref_ids: Vec::new(),
@@ -437,8 +442,7 @@ impl<H: History> PairList<H> {
                 return Ok(false);
             }
             self.pairs.clear();
-            self.hist.clear();
-            self.live.clear();
+            self.hist = SlotStore::default();
             self.pending.clear();
             self.row_start.clear();
             self.ref_pos.clear();
@@ -592,8 +596,6 @@ impl<H: History> PairList<H> {
         }
         let new_hist = self.transfer_histories(&new_pairs, particles.ids());
         self.pairs = new_pairs;
-        self.live.clear();
-        self.live.resize(new_hist.len(), true);
         self.hist = new_hist;
         self.ref_pos.clear();
         self.ref_pos.extend_from_slice(particles.pos());
@@ -615,8 +617,8 @@ impl<H: History> PairList<H> {
 
     /// Histories for `new_pairs` (storage indices in the current order, whose
     /// ids are `ids`), taken from the current list and the pending set by key.
-    fn transfer_histories(&mut self, new_pairs: &[[u32; 2]], ids: &[ParticleId]) -> Vec<H> {
-        let mut out = vec![H::default(); new_pairs.len()];
+    fn transfer_histories(&mut self, new_pairs: &[[u32; 2]], ids: &[ParticleId]) -> SlotStore<H> {
+        let mut out = SlotStore::new(new_pairs.len(), ids.len());
         if size_of::<H>() == 0 {
             self.pending.clear();
             return out;
@@ -631,30 +633,38 @@ impl<H: History> PairList<H> {
                     k_old += 1;
                 }
                 if k_old < self.pairs.len() && sort_key(&self.pairs[k_old]) == key {
-                    out[k] = self.hist[k_old];
+                    if let Some(h) = self.hist.stored_ref(k_old, key.0 as usize) {
+                        out.set(k, key.0 as usize, *h);
+                    }
                 }
             }
         } else {
             // by stable-id key
-            let mut old: Vec<(u64, H)> = self
-                .pairs
-                .iter()
-                .zip(&self.hist)
-                .filter(|(_, h)| **h != H::default())
-                .map(|(p, h)| (pair_key(self.ref_ids[p[0] as usize], self.ref_ids[p[1] as usize]), *h))
-                .collect();
+            let mut old = self.keyed_histories();
             old.append(&mut self.pending);
             old.sort_unstable_by_key(|e| e.0);
             if !old.is_empty() {
                 for (k, p) in new_pairs.iter().enumerate() {
                     let key = pair_key(ids[p[0] as usize], ids[p[1] as usize]);
                     if let Ok(ix) = old.binary_search_by_key(&key, |e| e.0) {
-                        out[k] = old[ix].1;
+                        out.set(k, p[0].min(p[1]) as usize, old[ix].1);
                     }
                 }
             }
         }
         out
+    }
+
+    /// The listed pairs' stored non-default histories as `(pair_key, H)`, in list order.
+    fn keyed_histories(&self) -> Vec<(u64, H)> {
+        self.pairs
+            .iter()
+            .enumerate()
+            .filter_map(|(k, p)| {
+                let h = self.hist.stored_ref(k, p[0].min(p[1]) as usize)?;
+                (*h != H::default()).then(|| (pair_key(self.ref_ids[p[0] as usize], self.ref_ids[p[1] as usize]), *h))
+            })
+            .collect()
     }
 
     fn valid_for(&self, n: usize, domain: &Domain, cutoff: f64) -> bool {
@@ -737,8 +747,7 @@ impl<H: History> PairList<H> {
         let cutoff = law.cutoff();
         if !law.active() || cutoff.is_nan() || cutoff == f64::NEG_INFINITY {
             if size_of::<H>() != 0 {
-                self.hist.fill(H::default());
-                self.live.fill(false);
+                self.hist.clear();
             }
             return Ok(PairStats::default());
         }
@@ -748,8 +757,12 @@ impl<H: History> PairList<H> {
         if self.pairs.is_empty() {
             return Ok(PairStats::default());
         }
-        let chunk =
-            if parallel { pair_chunk(n, self.pairs.len(), rayon::current_num_threads().clamp(1, 64)) } else { n };
+        // whole blocks of the slot store per chunk
+        let chunk = if parallel {
+            pair_chunk(n, self.pairs.len(), rayon::current_num_threads().clamp(1, 64)).next_multiple_of(SLOT_BLOCK)
+        } else {
+            n
+        };
         let nchunks = n.div_ceil(chunk);
         if self.scratch.len() < nchunks {
             self.scratch.resize_with(nchunks, ChunkScratch::default);
@@ -771,8 +784,7 @@ impl<H: History> PairList<H> {
             n,
         };
         let (force, torque) = (&mut force[..n], &mut torque[..n]);
-        let st =
-            run_chunks(&ctx, 0, nchunks, (&mut self.hist, &mut self.live), force, torque, &mut self.scratch[..nchunks]);
+        let st = run_chunks(&ctx, 0, nchunks, self.hist.view(), force, torque, &mut self.scratch[..nchunks]);
         if nchunks > 1 {
             // terms for particles of later chunks, in decreasing pair order:
             // for each target chunk, the latest source chunk first
@@ -812,6 +824,14 @@ impl<H: History> PairList<H> {
         self.pairs.len()
     }
 
+    /// Number of listed pairs that hold a stored history: those evaluated
+    /// within the law's cutoff since their last reset. Memory for histories
+    /// is this many `H` (plus 4 bytes per listed pair), not one per listed pair.
+    #[must_use]
+    pub fn stored_histories(&self) -> usize {
+        self.hist.stored()
+    }
+
     /// Number of rebuilds so far (including the first build).
     #[must_use]
     pub fn rebuilds(&self) -> u64 {
@@ -828,7 +848,8 @@ impl<H: History> PairList<H> {
         if let Some(k) =
             self.pairs.iter().position(|p| pair_key(self.ref_ids[p[0] as usize], self.ref_ids[p[1] as usize]) == key)
         {
-            return Some(&self.hist[k]);
+            let p = self.pairs[k];
+            return Some(self.hist.stored_ref(k, p[0].min(p[1]) as usize).unwrap_or(&self.zero));
         }
         self.pending.binary_search_by_key(&key, |e| e.0).ok().map(|ix| &self.pending[ix].1)
     }
@@ -837,13 +858,7 @@ impl<H: History> PairList<H> {
     /// checkpoints). Empty for zero-sized histories.
     #[must_use]
     pub fn histories(&self) -> Vec<(u64, H)> {
-        let mut v: Vec<(u64, H)> = self
-            .pairs
-            .iter()
-            .zip(&self.hist)
-            .filter(|(_, h)| **h != H::default())
-            .map(|(p, h)| (pair_key(self.ref_ids[p[0] as usize], self.ref_ids[p[1] as usize]), *h))
-            .collect();
+        let mut v = self.keyed_histories();
         v.extend(self.pending.iter().copied());
         v.sort_unstable_by_key(|e| e.0);
         v
@@ -867,15 +882,12 @@ impl<H: History> PairList<H> {
             }
         }
         let mut used = vec![false; dedup.len()];
-        self.live.fill(true);
-        for (p, hk) in self.pairs.iter().zip(self.hist.iter_mut()) {
+        self.hist.clear();
+        for (k, p) in self.pairs.iter().enumerate() {
             let key = pair_key(self.ref_ids[p[0] as usize], self.ref_ids[p[1] as usize]);
-            match dedup.binary_search_by_key(&key, |e| e.0) {
-                Ok(ix) => {
-                    *hk = dedup[ix].1;
-                    used[ix] = true;
-                }
-                Err(_) => *hk = H::default(),
+            if let Ok(ix) = dedup.binary_search_by_key(&key, |e| e.0) {
+                self.hist.set(k, p[0].min(p[1]) as usize, dedup[ix].1);
+                used[ix] = true;
             }
         }
         self.pending = dedup.into_iter().zip(used).filter(|(_, u)| !u).map(|(e, _)| e).collect();

@@ -33,11 +33,13 @@ fn created_on_first_touch_kept_over_rebuilds_reset_and_dropped() {
     step(&mut list, &law, &p, &d);
     assert_eq!(list.num_pairs(), 1);
     assert_eq!(list.history(0, 1), Some(&0), "listed but untouched: default");
+    assert_eq!(list.stored_histories(), 0, "a listed pair out of range stores no history");
     // approach to gap 1 nm (< cutoff): first touch creates it
     let i1 = p.index_of(1).unwrap();
     p.pos_mut()[i1].x -= 2e-9;
     step(&mut list, &law, &p, &d);
     assert_eq!(list.history(0, 1), Some(&1));
+    assert_eq!(list.stored_histories(), 1);
     assert_eq!(list.history(1, 0), Some(&1), "key is symmetric");
     step(&mut list, &law, &p, &d);
     assert_eq!(list.history(0, 1), Some(&2));
@@ -58,6 +60,7 @@ fn created_on_first_touch_kept_over_rebuilds_reset_and_dropped() {
     p.pos_mut()[i1].x += 2e-9; // gap 3 nm
     step(&mut list, &law, &p, &d);
     assert_eq!(list.history(0, 1), Some(&0));
+    assert_eq!(list.stored_histories(), 0, "reset beyond the cutoff frees the slot");
     assert!(list.histories().is_empty());
     // back in range: starts afresh
     p.pos_mut()[i1].x -= 2e-9;

@@ -275,7 +275,7 @@ fn main() -> Result<()> {
     };
     let max_radius = nm(args.max_radius_nm);
     println!(
-        "history sizes: sphere pair {} B (per listed pair), sphere-substrate {} B (per sphere)",
+        "history sizes: sphere pair {} B, sphere-substrate {} B (stored for the pairs and spheres in range; a 4-byte slot per listed pair and per sphere)",
         std::mem::size_of::<<scenes::FilmPair as PairForce>::History>(),
         std::mem::size_of::<<scenes::FilmWall as WallForce>::History>()
     );

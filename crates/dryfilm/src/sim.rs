@@ -28,10 +28,10 @@ use crate::laws::ForceSet;
 use crate::observe::{Frame, Observer};
 use dryfilm_core::checkpoint::{Checkpoint, InterfaceRecord};
 use dryfilm_core::{
-    Body, BodyForce, BodyOut, BruteForceQuery, Domain, Environment, Error, Force, InterfaceLaw, InterfaceState,
-    PairForce, Particles, RadialForce, Result, SystemView, Tag, Vec3, WallForce, WallGeom,
+    Body, BodyForce, BodyOut, BruteForceQuery, Domain, Environment, Error, Force, History, InterfaceLaw,
+    InterfaceState, PairForce, Particles, RadialForce, Result, SystemView, Tag, Vec3, WallForce, WallGeom,
 };
-use dryfilm_grid::{spatial_order, CellGrid, PairList, RadialList};
+use dryfilm_grid::{spatial_order, CellGrid, PairList, RadialList, SlotStore, SlotsMut, SLOT_BLOCK};
 use dryfilm_integrate::{SphereIntegrator, SphereStep};
 #[cfg(feature = "io")]
 use dryfilm_io::CheckpointFile;
@@ -188,10 +188,10 @@ pub struct Simulation<F: ForceSet, I: SphereIntegrator> {
     torque: Vec<Vec3>,
     pair_list: PairList<PairHistory<F>>,
     radial_list: RadialList,
-    wall_history: Vec<WallHistory<F>>,
-    /// Per sphere: the wall history may differ from `Default` (resets skip
-    /// the others: a contact history can be hundreds of bytes).
-    wall_live: Vec<bool>,
+    /// Per sphere, its substrate contact's history: stored only for the
+    /// spheres within the wall law's cutoff (a contact history can be
+    /// hundreds of bytes; a slot is 4).
+    wall_history: SlotStore<WallHistory<F>>,
     /// Each sphere's species and wet/dry state at the current step.
     tags: Vec<Tag>,
     /// Integrator coefficients per sphere, for its state in `tags`.
@@ -247,24 +247,25 @@ struct Chunk<'a, WH, C> {
     omega: &'a mut [Vec3],
     force: &'a mut [Vec3],
     torque: &'a mut [Vec3],
-    wall_history: &'a mut [WH],
-    wall_live: &'a mut [bool],
+    /// The wall histories of the chunk's spheres (the chunk starts at a
+    /// multiple of [`SLOT_BLOCK`]).
+    wall_history: SlotsMut<'a, WH>,
     tags: &'a mut [Tag],
     coeff: &'a mut [C],
 }
 
-impl<WH, C> Chunk<'_, WH, C> {
+impl<WH: History, C> Chunk<'_, WH, C> {
     fn len(&self) -> usize {
         self.pos.len()
     }
+    /// Splits before the chunk's sphere `mid` (`offset + mid` a multiple of [`SLOT_BLOCK`]).
     fn split(self, mid: usize) -> (Self, Self) {
         let (p0, p1) = self.pos.split_at_mut(mid);
         let (v0, v1) = self.vel.split_at_mut(mid);
         let (w0, w1) = self.omega.split_at_mut(mid);
         let (f0, f1) = self.force.split_at_mut(mid);
         let (t0, t1) = self.torque.split_at_mut(mid);
-        let (h0, h1) = self.wall_history.split_at_mut(mid);
-        let (l0, l1) = self.wall_live.split_at_mut(mid);
+        let (h0, h1) = self.wall_history.split(self.offset + mid, self.offset + mid);
         let (g0, g1) = self.tags.split_at_mut(mid);
         let (c0, c1) = self.coeff.split_at_mut(mid);
         (
@@ -276,7 +277,6 @@ impl<WH, C> Chunk<'_, WH, C> {
                 force: f0,
                 torque: t0,
                 wall_history: h0,
-                wall_live: l0,
                 tags: g0,
                 coeff: c0,
             },
@@ -288,7 +288,6 @@ impl<WH, C> Chunk<'_, WH, C> {
                 force: f1,
                 torque: t1,
                 wall_history: h1,
-                wall_live: l1,
                 tags: g1,
                 coeff: c1,
             },
@@ -323,7 +322,8 @@ struct PassInput<'a, F: ForceSet, I: SphereIntegrator> {
 impl<F: ForceSet, I: SphereIntegrator> PassInput<'_, F, I> {
     fn run(&self, c: Chunk<'_, WallHistory<F>, I::Coeff>, parallel: bool) -> PassStats {
         if parallel && c.len() > 2 * SPHERES_PER_TASK {
-            let mid = c.len() / 2;
+            // whole blocks of the wall histories' slot store per task
+            let mid = (c.offset + c.len() / 2).next_multiple_of(SLOT_BLOCK) - c.offset;
             let (a, b) = c.split(mid);
             let (x, y) = rayon::join(|| self.run(a, true), || self.run(b, true));
             return PassStats::merge(x, y);
@@ -331,7 +331,7 @@ impl<F: ForceSet, I: SphereIntegrator> PassInput<'_, F, I> {
         self.kernel(c)
     }
 
-    fn kernel(&self, c: Chunk<'_, WallHistory<F>, I::Coeff>) -> PassStats {
+    fn kernel(&self, mut c: Chunk<'_, WallHistory<F>, I::Coeff>) -> PassStats {
         let wall = self.laws.wall_laws();
         let body = self.laws.body_laws();
         let has_substrate = self.domain.has_substrate();
@@ -382,13 +382,10 @@ impl<F: ForceSet, I: SphereIntegrator> PassInput<'_, F, I> {
             let mut out = BodyOut::ZERO;
             if use_wall {
                 let wg = WallGeom::new(pos, b);
-                let hist = &mut c.wall_history[k];
                 if wg.gap <= wall_cut {
-                    out += wall.eval(&wg, hist, self.dt_hist);
-                    c.wall_live[k] = true;
-                } else if c.wall_live[k] {
-                    *hist = Default::default();
-                    c.wall_live[k] = false;
+                    out += c.wall_history.with(g, g, |hist| (true, wall.eval(&wg, hist, self.dt_hist)));
+                } else {
+                    c.wall_history.release(g, g);
                 }
                 if wg.gap < 0.0 {
                     let ov = -wg.gap / radius;
@@ -442,8 +439,7 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
             torque: vec![Vec3::ZERO; n],
             pair_list: PairList::new(s.skin)?,
             radial_list: RadialList::new(s.skin)?,
-            wall_history: vec![Default::default(); n],
-            wall_live: vec![true; n],
+            wall_history: SlotStore::new(n, n),
             tags: vec![Tag::default(); n],
             coeff: vec![Default::default(); n],
             lists_stale: true,
@@ -582,7 +578,7 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
     pub fn checkpoint(&self) -> Checkpoint<PairHistory<F>, WallHistory<F>> {
         let mut c = Checkpoint::new(self.particles.clone(), self.domain, self.step, self.time, self.dt, self.seed);
         c.pair_histories = self.pair_list.histories();
-        c.wall_histories = self.wall_history.clone();
+        c.wall_histories = (0..self.particles.len()).map(|k| self.wall_history.get(k, k)).collect();
         c.interface = InterfaceRecord::from_law(self.interface.as_ref(), self.time, "");
         c.integrator = self.integrator.name().to_string();
         c.diameter = self.diameter;
@@ -671,8 +667,10 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
         self.dt_epoch = c.dt_epoch;
         self.seed = c.seed;
         self.diameter = c.diameter;
-        self.wall_history = c.wall_histories.clone();
-        self.wall_live = vec![true; n];
+        self.wall_history = SlotStore::new(n, n);
+        for (k, h) in c.wall_histories.iter().enumerate() {
+            self.wall_history.set(k, k, *h);
+        }
         self.pair_list = PairList::new(self.skin)?;
         self.pair_list.set_histories(&c.pair_histories);
         self.radial_list = RadialList::new(self.skin)?;
@@ -952,8 +950,7 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
                 omega: k.omega,
                 force: &mut self.force,
                 torque: &mut self.torque,
-                wall_history: &mut self.wall_history,
-                wall_live: &mut self.wall_live,
+                wall_history: self.wall_history.view(),
                 tags: &mut self.tags,
                 coeff: &mut self.coeff,
             };
@@ -1064,8 +1061,13 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
             let w: Vec<T> = order.iter().map(|&k| v[k]).collect();
             *v = w;
         }
-        gather(&mut self.wall_history, &order);
-        gather(&mut self.wall_live, &order);
+        let mut wall = SlotStore::new(order.len(), order.len());
+        for (k, &o) in order.iter().enumerate() {
+            if let Some(h) = self.wall_history.stored_ref(o, o) {
+                wall.set(k, k, *h);
+            }
+        }
+        self.wall_history = wall;
         gather(&mut self.force, &order);
         gather(&mut self.torque, &order);
         gather(&mut self.tags, &order);

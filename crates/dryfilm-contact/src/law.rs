@@ -182,10 +182,7 @@ impl Params {
         if !(restitution > 0.0 && restitution <= 1.0) {
             return Err(ContactError::Restitution { value: restitution });
         }
-        if !(friction >= 0.0 && friction.is_finite()) {
-            return Err(ContactError::Friction { value: friction });
-        }
-        Ok(Self::unchecked(e_eff, g_eff, restitution, friction))
+        Ok(Self::unchecked(e_eff, g_eff, restitution, check_friction(friction)?))
     }
 
     /// Builds without validation (the inputs are known to be valid).
@@ -533,6 +530,16 @@ impl HertzMindlinWall {
     }
 }
 
+/// `mu` if it is a valid friction coefficient (≥ 0 and finite), else
+/// [`ContactError::Friction`].
+fn check_friction(mu: f64) -> Result<f64, ContactError> {
+    if mu >= 0.0 && mu.is_finite() {
+        Ok(mu)
+    } else {
+        Err(ContactError::Friction { value: mu })
+    }
+}
+
 /// The parameter builders and getters both contact laws share (they both
 /// wrap a [`Params`] in a field `p`), written once.
 macro_rules! params_api {
@@ -597,10 +604,7 @@ macro_rules! params_api {
             /// # Errors
             /// [`ContactError::Friction`] for μ < 0 or not finite.
             pub fn with_dry_friction(mut self, mu: f64) -> Result<Self, ContactError> {
-                if !(mu >= 0.0 && mu.is_finite()) {
-                    return Err(ContactError::Friction { value: mu });
-                }
-                self.p.friction_dry = mu;
+                self.p.friction_dry = check_friction(mu)?;
                 Ok(self)
             }
             /// Elastic contact time \[s\] at impact speed `v` \[m/s\] for effective

@@ -40,9 +40,10 @@
 //! is then above the liquid), a sphere–substrate pair when the sphere is. A
 //! bridge forms
 //!
-//! * **on emergence**: the pair was wet at its last evaluation and is dry
-//!   now, at a gap within the rupture distance S_c of the bridge it would
-//!   form (the receding film leaves its liquid in the narrow gap), or
+//! * **on emergence**: the pair was wet at its last evaluation within the
+//!   law's cutoff (the largest S_c) and is dry now, at a gap within the
+//!   rupture distance S_c of the bridge it would form (the receding film
+//!   leaves its liquid in the narrow gap), or
 //! * **on contact**: a dry pair touches (gap ≤ 0).
 //!
 //! It keeps the volume it formed with ([`Bridge`], the law's `History`) and
@@ -122,7 +123,9 @@ pub struct Bridge {
     /// Liquid volume of the bridge \[m³\] (0: no bridge).
     pub volume: f64,
     /// The pair (both spheres; the sphere for the substrate) was wet at the
-    /// last evaluation with dt > 0.
+    /// last evaluation with dt > 0, at a gap within the law's cutoff (false
+    /// beyond it, so that the state of a wet sphere far from the substrate
+    /// is `Default` and costs no storage).
     #[serde(default)]
     pub wet: bool,
 }
@@ -241,7 +244,11 @@ impl Params {
                 b.volume = v;
             }
         }
-        b.wet = !any_dry && gap.is_finite();
+        // the wet flag only matters within S_c (formation on emergence), so
+        // beyond the cutoff (the largest S_c) the state stays `Default`: an
+        // engine stores no history for a sphere that is only inside the
+        // range of another substrate law (the double layer's ≈ 66 nm)
+        b.wet = !any_dry && gap <= self.cutoff;
         if dt > 0.0 {
             *h = b;
         }

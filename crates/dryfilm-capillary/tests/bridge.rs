@@ -186,6 +186,31 @@ fn hysteresis_forms_on_contact_and_breaks_at_the_rupture_distance() {
     assert!(!hw.exists());
 }
 
+/// Beyond the law's cutoff (the largest S_c) a wet sphere's state stays
+/// `Default`, so an engine that evaluates the substrate laws up to the
+/// double layer's range (≈ 66 nm) stores nothing for it; within the cutoff
+/// the wet flag is kept, and emergence there forms the bridge.
+#[test]
+fn a_wet_sphere_beyond_the_bridge_range_leaves_the_state_default() {
+    let dt = 1e-12;
+    let w = CapillaryBridgeWall::paper();
+    let vw = 4.0 * PI * R * kelvin_water_half().powi(2) * 0.25;
+    let scw = (1.0 + THETA / 2.0) * vw.cbrt(); // 5.52 nm (module docs)
+    assert!((w.cutoff() / scw - 1.0).abs() < 1e-9, "cutoff {} against S_c {scw}", w.cutoff());
+    for gap in [1.001 * scw, 10e-9, 66e-9] {
+        let mut h = Bridge::default();
+        w.eval(&wall(gap, R, false), &mut h, dt);
+        assert_eq!(h, Bridge::default(), "wet at gap {gap}");
+    }
+    let mut h = Bridge::default();
+    w.eval(&wall(0.999 * scw, R, false), &mut h, dt);
+    assert!(h.wet && !h.exists());
+    let p = CapillaryBridge::paper();
+    let mut h = Bridge::default();
+    p.eval(&pair(2.0 * p.cutoff(), R, R, false, false), &mut h, dt);
+    assert_eq!(h, Bridge::default());
+}
+
 /// Formation on emergence: a pair that was wet at its last evaluation and
 /// is dry now keeps a bridge at any gap up to the rupture distance S_c of
 /// the bridge it forms (the receding film leaves its liquid in the narrow

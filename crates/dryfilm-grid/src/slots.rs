@@ -171,8 +171,11 @@ impl<'a, H: History> SlotsMut<'a, H> {
 
     /// Runs `f` on the history of `item` (owned by `owner`): the stored one,
     /// or a `Default` one for an item without a slot. `f` returns whether
-    /// the item stays in range: then the history is kept (stored if it had
-    /// no slot), else the slot is freed (the history is `Default` again).
+    /// the item stays in range: then the history is kept, else the slot is
+    /// freed (the history is `Default` again). Only a history other than
+    /// `Default` is stored (a `Default` history and no slot read the same):
+    /// a sphere inside the substrate's double layer but out of contact, or
+    /// a pair whose law has not touched its history, holds no slot.
     #[inline(always)]
     pub fn with<R>(&mut self, item: usize, owner: usize, f: impl FnOnce(&mut H) -> (bool, R)) -> R {
         let slot = &mut self.slots[item - self.item0];
@@ -180,13 +183,14 @@ impl<'a, H: History> SlotsMut<'a, H> {
         if *slot == NO_SLOT {
             let mut h = H::default();
             let (keep, r) = f(&mut h);
-            if keep {
+            if keep && h != H::default() {
                 *slot = block.insert(h);
             }
             r
         } else {
-            let (keep, r) = f(&mut block.items[*slot as usize]);
-            if !keep {
+            let h = &mut block.items[*slot as usize];
+            let (keep, r) = f(h);
+            if !keep || *h == H::default() {
                 block.remove(*slot);
                 *slot = NO_SLOT;
             }
@@ -252,6 +256,34 @@ mod tests {
         assert!(st.stored_ref(5, 5).is_none());
         st.clear();
         assert_eq!((st.stored(), st.len(), st.get(19, 19)), (0, 20, 0));
+    }
+
+    #[test]
+    fn an_item_in_range_with_a_default_history_stores_nothing() {
+        let mut st = SlotStore::<u64>::new(4, 4);
+        let mut v = st.view();
+        // in range, the law leaves the history Default: no slot
+        assert_eq!(v.with(1, 1, |h| (true, *h)), 0);
+        assert_eq!(st.stored(), 0);
+        // in range and changed: stored
+        st.view().with(1, 1, |h| {
+            *h = 5;
+            (true, ())
+        });
+        assert_eq!((st.stored(), st.get(1, 1)), (1, 5));
+        // kept while in range and not Default
+        st.view().with(1, 1, |h| (true, *h));
+        assert_eq!((st.stored(), st.get(1, 1)), (1, 5));
+        // set back to Default in range: freed
+        st.view().with(1, 1, |h| {
+            *h = 0;
+            (true, ())
+        });
+        assert_eq!((st.stored(), st.get(1, 1)), (0, 0));
+        // and out of range: freed
+        st.set(2, 2, 3);
+        st.view().with(2, 2, |_| (false, ()));
+        assert_eq!((st.stored(), st.get(2, 2)), (0, 0));
     }
 
     #[test]

@@ -133,10 +133,11 @@ struct Built {
 /// whenever the pair's gap exceeds the law's cutoff, carried across rebuilds
 /// and storage reordering by the pair's stable-id key
 /// ([`dryfilm_core::pair_key`]); histories of pairs that leave the list are
-/// dropped. Only the pairs within the cutoff hold a stored history (a
-/// [`SlotStore`]: 4 bytes per listed pair, the history only for those in
-/// range), so a large history costs memory per contact, not per listed
-/// pair. A zero-sized `H` (stateless laws) stores and copies nothing.
+/// dropped. Only the pairs within the cutoff whose law has set their
+/// history hold a stored one (a [`SlotStore`]: 4 bytes per listed pair, the
+/// history only for those), so a large history costs memory per contact,
+/// not per listed pair. A zero-sized `H` (stateless laws) stores and copies
+/// nothing.
 #[derive(Debug, Clone)]
 pub struct PairList<H: History> {
     skin: f64,
@@ -824,9 +825,10 @@ impl<H: History> PairList<H> {
         self.pairs.len()
     }
 
-    /// Number of listed pairs that hold a stored history: those evaluated
-    /// within the law's cutoff since their last reset. Memory for histories
-    /// is this many `H` (plus 4 bytes per listed pair), not one per listed pair.
+    /// Number of listed pairs that hold a stored history: those within the
+    /// law's cutoff whose history the law has set since their last reset.
+    /// Memory for histories is this many `H` (plus 4 bytes per listed pair),
+    /// not one per listed pair.
     #[must_use]
     pub fn stored_histories(&self) -> usize {
         self.hist.stored()

@@ -76,6 +76,48 @@ fn created_on_first_touch_kept_over_rebuilds_reset_and_dropped() {
     assert_eq!(list.history(0, 1), Some(&1), "re-created, not resurrected");
 }
 
+/// A law with a range beyond contact (like van der Waals around a contact
+/// spring) that counts only the evaluations in contact (gap < 0).
+struct TouchCount;
+impl PairForce for TouchCount {
+    type History = u32;
+    fn cutoff(&self) -> f64 {
+        2e-9
+    }
+    fn eval(&self, g: &PairGeom, h: &mut u32, _dt: f64) -> PairOut {
+        if g.gap < 0.0 {
+            *h += 1;
+        }
+        PairOut::central(-1e-12 * g.n)
+    }
+}
+
+#[test]
+fn a_pair_in_range_but_not_in_contact_stores_no_history() {
+    let law = TouchCount;
+    let (mut p, d) = two_spheres(1e-9); // within the 2 nm cutoff, not touching
+    let mut list = PairList::<u32>::new(5e-9).unwrap();
+    for _ in 0..3 {
+        step(&mut list, &law, &p, &d);
+    }
+    assert_eq!(list.history(0, 1), Some(&0));
+    assert_eq!(list.stored_histories(), 0, "the law left the history Default: nothing stored");
+    // into contact: the law sets it, and it is stored and kept
+    let i1 = p.index_of(1).unwrap();
+    p.pos_mut()[i1].x -= 1.5e-9; // gap -0.5 nm
+    step(&mut list, &law, &p, &d);
+    step(&mut list, &law, &p, &d);
+    assert_eq!((list.history(0, 1), list.stored_histories()), (Some(&2), 1));
+    // out of contact but in range: the law leaves it as it is, kept
+    p.pos_mut()[i1].x += 1.5e-9;
+    step(&mut list, &law, &p, &d);
+    assert_eq!((list.history(0, 1), list.stored_histories()), (Some(&2), 1));
+    // beyond the cutoff: reset and freed
+    p.pos_mut()[i1].x += 2e-9;
+    step(&mut list, &law, &p, &d);
+    assert_eq!((list.history(0, 1), list.stored_histories()), (Some(&0), 0));
+}
+
 /// Records which particle the law saw as `i` (species = id) and counts
 /// evaluations where that changed: laws must always see a pair from the
 /// side of the smaller id.

@@ -189,8 +189,8 @@ pub struct Simulation<F: ForceSet, I: SphereIntegrator> {
     pair_list: PairList<PairHistory<F>>,
     radial_list: RadialList,
     /// Per sphere, its substrate contact's history: stored only for the
-    /// spheres within the wall law's cutoff (a contact history can be
-    /// hundreds of bytes; a slot is 4).
+    /// spheres within the wall law's cutoff whose history the law has set
+    /// (a contact history can be hundreds of bytes; a slot is 4).
     wall_history: SlotStore<WallHistory<F>>,
     /// Each sphere's species and wet/dry state at the current step.
     tags: Vec<Tag>,

@@ -368,11 +368,15 @@ impl RadialList {
         if self.pairs == 0 {
             return Ok(());
         }
+        // n + 1 reserved up front: extending to n and then pushing the ghost
+        // would double the capacity (32 B per sphere unused)
         self.xyzr.clear();
+        self.xyzr.reserve(n + 1);
         self.xyzr.extend(particles.pos().iter().zip(particles.radius()).map(|(p, &r)| [p.x, p.y, p.z, r]));
         self.xyzr.push([0.0, 0.0, GHOST_Z, 0.0]);
         // the tags with one (default) entry for the ghost
         self.default_tags.clear();
+        self.default_tags.reserve(n + 1);
         match tags {
             Some(t) => self.default_tags.extend_from_slice(&t[..n]),
             None => self.default_tags.extend(particles.species().iter().map(|&s| Tag::new(s, false))),

@@ -172,10 +172,13 @@ impl<'a, H: History> SlotsMut<'a, H> {
     /// Runs `f` on the history of `item` (owned by `owner`): the stored one,
     /// or a `Default` one for an item without a slot. `f` returns whether
     /// the item stays in range: then the history is kept, else the slot is
-    /// freed (the history is `Default` again). Only a history other than
-    /// `Default` is stored (a `Default` history and no slot read the same):
-    /// a sphere inside the substrate's double layer but out of contact, or
-    /// a pair whose law has not touched its history, holds no slot.
+    /// freed (the history is `Default` again). An item without a slot gets
+    /// one only when `f` leaves its history other than `Default` (the two
+    /// read the same): a sphere inside the substrate's double layer but
+    /// out of contact, or a pair whose law has not touched its history,
+    /// holds no slot. A stored history keeps its slot until its item
+    /// leaves range, even if `f` sets it back to `Default`: that saves a
+    /// comparison of every stored history at every step.
     #[inline(always)]
     pub fn with<R>(&mut self, item: usize, owner: usize, f: impl FnOnce(&mut H) -> (bool, R)) -> R {
         let slot = &mut self.slots[item - self.item0];
@@ -188,9 +191,8 @@ impl<'a, H: History> SlotsMut<'a, H> {
             }
             r
         } else {
-            let h = &mut block.items[*slot as usize];
-            let (keep, r) = f(h);
-            if !keep || *h == H::default() {
+            let (keep, r) = f(&mut block.items[*slot as usize]);
+            if !keep {
                 block.remove(*slot);
                 *slot = NO_SLOT;
             }
@@ -274,12 +276,14 @@ mod tests {
         // kept while in range and not Default
         st.view().with(1, 1, |h| (true, *h));
         assert_eq!((st.stored(), st.get(1, 1)), (1, 5));
-        // set back to Default in range: freed
+        // set back to Default in range: still stored, until out of range
         st.view().with(1, 1, |h| {
             *h = 0;
             (true, ())
         });
-        assert_eq!((st.stored(), st.get(1, 1)), (0, 0));
+        assert_eq!((st.stored(), st.get(1, 1)), (1, 0));
+        st.view().with(1, 1, |_| (false, ()));
+        assert_eq!(st.stored(), 0);
         // and out of range: freed
         st.set(2, 2, 3);
         st.view().with(2, 2, |_| (false, ()));

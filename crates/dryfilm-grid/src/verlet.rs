@@ -642,7 +642,9 @@ impl<H: History> PairList<H> {
         } else {
             // by stable-id key
             let mut old = self.keyed_histories();
-            old.append(&mut self.pending);
+            // taken, not appended: `append` would leave the pending set's
+            // capacity (after a restore, every saved history) allocated
+            old.extend(std::mem::take(&mut self.pending));
             old.sort_unstable_by_key(|e| e.0);
             if !old.is_empty() {
                 for (k, p) in new_pairs.iter().enumerate() {
@@ -930,6 +932,30 @@ mod tests {
         assert_eq!(pair_chunk(1_000_000, 5_000_000, 2), 125_000, "10⁶ spheres: four chunks per thread");
         assert!(pair_chunk(50, 200, 2) >= 50, "50 spheres, 200 pairs: below the floor, one task");
         assert!(pair_chunk(10, 0, 2) >= 10, "no pairs: one task, no division by zero");
+    }
+
+    /// Histories restored for pairs not yet listed wait for the next
+    /// rebuild; that rebuild takes them and frees their storage (a
+    /// restored film of 10⁵ spheres kept 94 B per sphere of it before).
+    #[test]
+    fn the_pending_histories_are_freed_once_transferred() {
+        use dryfilm_core::{Domain, Material, Particles, Vec3};
+        let m = Material::silica();
+        let mut p = Particles::new();
+        p.push_sphere(Vec3::new(0.2e-6, 0.5e-6, 30e-9), 25e-9, &m, 0).unwrap();
+        p.push_sphere(Vec3::new(0.2e-6 + 51e-9, 0.5e-6, 30e-9), 25e-9, &m, 1).unwrap();
+        let d = Domain::film(1e-6, 1e-6).unwrap();
+        let mut list = PairList::<u32>::new(5e-9).unwrap();
+        list.update(&p, &d, 2e-9).unwrap();
+        // the listed pair's history, and 1000 of spheres not in this film
+        let mut saved: Vec<(u64, u32)> = (2..1002).map(|k| (pair_key(k, k + 1), 7)).collect();
+        saved.push((pair_key(0, 1), 3));
+        list.set_histories(&saved);
+        assert_eq!((list.history(0, 1), list.pending.len()), (Some(&3), 1000));
+        list.invalidate();
+        list.update(&p, &d, 2e-9).unwrap();
+        assert_eq!(list.history(0, 1), Some(&3), "the listed pair's history carried over");
+        assert_eq!(list.pending.capacity(), 0, "the transferred pending set still holds its storage");
     }
 
     #[test]

@@ -248,7 +248,7 @@ impl Params {
         // beyond the cutoff (the largest S_c) the state stays `Default`: an
         // engine stores no history for a sphere that is only inside the
         // range of another substrate law (the double layer's ≈ 66 nm)
-        b.wet = !any_dry && gap <= self.cutoff;
+        b.wet = !any_dry && gap.is_finite() && gap <= self.cutoff;
         if dt > 0.0 {
             *h = b;
         }

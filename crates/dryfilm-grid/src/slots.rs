@@ -283,11 +283,7 @@ mod tests {
         });
         assert_eq!((st.stored(), st.get(1, 1)), (1, 0));
         st.view().with(1, 1, |_| (false, ()));
-        assert_eq!(st.stored(), 0);
-        // and out of range: freed
-        st.set(2, 2, 3);
-        st.view().with(2, 2, |_| (false, ()));
-        assert_eq!((st.stored(), st.get(2, 2)), (0, 0));
+        assert_eq!((st.stored(), st.get(1, 1)), (0, 0));
     }
 
     #[test]

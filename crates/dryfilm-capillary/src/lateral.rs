@@ -1021,6 +1021,12 @@ impl Force for LateralCapillary {
         } else {
             self.cache.clear();
         }
+        // the records are not needed until the next fresh search: freed, so
+        // that they do not stay beside the list (32 B per directed pair;
+        // allocating them again costs little beside a search)
+        for b in &mut self.scratch.blocks {
+            b.found = Vec::new();
+        }
         self.stats = stats;
         Ok(())
     }

@@ -35,10 +35,10 @@ use crate::rundir::{self, Plan, RunDir, RunState, Status};
 use crate::{signals, CliError, CliResult};
 use dryfilm::analysis::{analyze, AnalysisOptions};
 use dryfilm::io::gsd::{GsdOptions, GsdWriter};
-use dryfilm::io::CheckpointFile;
+use dryfilm::io::CheckpointRefFile;
 use dryfilm::io::{read_csv, write_json, DryingCsv, SceneFile, Snapshot, XyzOptions, XyzWriter};
 use dryfilm::plot::{self as render, SnapshotRecorder, SnapshotStyle};
-use dryfilm::scenes::{self, FilmCheckpoint, FilmSim, StopRule};
+use dryfilm::scenes::{self, FilmSim, StopRule};
 use dryfilm::{Frame, Observer};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
@@ -632,8 +632,10 @@ impl Summarizer<'_> {
     }
 }
 
-fn write_checkpoint(rd: &RunDir, scene: &SceneFile, outputs: &Outputs, c: &mut FilmCheckpoint) -> dryfilm::Result<()> {
-    rundir::stamp(c, scene);
+/// Writes `sim`'s checkpoint, streamed from its state (no copy of it).
+fn write_checkpoint(rd: &RunDir, scene: &SceneFile, outputs: &Outputs, sim: &FilmSim) -> dryfilm::Result<()> {
+    let mut c = sim.checkpoint_ref();
+    rundir::stamp(&mut c.extra, scene);
     // The journal first: the outputs must hold every record up to the checkpoint's step.
     outputs.sync()?;
     c.write_atomic(rd.file(rundir::CHECKPOINT))
@@ -767,8 +769,7 @@ fn drive(
             || (o.checkpoint_every > 0 && next.is_multiple_of(o.checkpoint_every))
             || (interval > 0.0 && last_checkpoint.elapsed().as_secs_f64() >= interval);
         if due {
-            let mut c = sim.checkpoint();
-            if let Err(e) = write_checkpoint(rd, scene, &outputs, &mut c) {
+            if let Err(e) = write_checkpoint(rd, scene, &outputs, &sim) {
                 return Err(fail(&sim, &outputs, checkpoint_step, e));
             }
             checkpoint_step = Some(next);
@@ -802,8 +803,7 @@ fn drive(
     // The end: last records, the final checkpoint, the summary, then the pictures.
     let end = (|| -> dryfilm::Result<()> {
         outputs.final_frame(&sim.frame())?;
-        let mut c = sim.checkpoint();
-        write_checkpoint(rd, scene, &outputs, &mut c)
+        write_checkpoint(rd, scene, &outputs, &sim)
     })();
     if let Err(e) = end {
         return Err(fail(&sim, &outputs, checkpoint_step, e));

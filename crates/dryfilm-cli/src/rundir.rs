@@ -239,9 +239,9 @@ fn parse_fingerprint(text: &str) -> BTreeMap<String, String> {
     text.lines().filter_map(|l| l.split_once(" = ")).map(|(k, v)| (k.to_string(), v.to_string())).collect()
 }
 
-/// Records `scene`'s [`fingerprint`] in checkpoint `c` (its `extra` map).
-pub fn stamp(c: &mut FilmCheckpoint, scene: &SceneFile) {
-    c.extra.insert(CHECKPOINT_SCENE_KEY.into(), fingerprint(scene).into_bytes());
+/// Records `scene`'s [`fingerprint`] in a checkpoint's `extra` map.
+pub fn stamp(extra: &mut BTreeMap<String, Vec<u8>>, scene: &SceneFile) {
+    extra.insert(CHECKPOINT_SCENE_KEY.into(), fingerprint(scene).into_bytes());
 }
 
 fn list(changes: &[KeyChange]) -> String {

@@ -91,7 +91,12 @@ impl ForceState {
     /// [`decode`](Self::decode) reports it as malformed on restore.
     #[must_use]
     pub fn encode<T: Serialize>(law: &str, version: u32, value: &T) -> Self {
-        let data = postcard::to_stdvec(value).unwrap_or_default();
+        // sized first, then encoded into a buffer of exactly that size: a
+        // growing buffer would hold up to twice the state (the lateral
+        // force's list at 10⁶ spheres: ≈ 0.2 GB)
+        let data = postcard::experimental::serialized_size(value)
+            .and_then(|n| postcard::to_extend(value, Vec::with_capacity(n)))
+            .unwrap_or_default();
         Self { parts: vec![StatePart { path: Vec::new(), law: law.to_string(), version, data }] }
     }
 
@@ -247,8 +252,260 @@ impl<H: History, W: History> Checkpoint<H, W> {
     /// one finite position per sphere; time, the dt epoch, dt, the
     /// reference diameter and the interface record consistent.
     pub fn validate(&self) -> Result<()> {
+        StateParts {
+            particles: &self.particles,
+            pair_keys: self.pair_histories.iter().map(|e| e.0),
+            wall_histories: self.wall_histories.len(),
+            forces: self.forces.len(),
+            torques: self.torques.len(),
+            list_reference: &self.list_reference,
+            step: self.step,
+            time: self.time,
+            dt: self.dt,
+            diameter: self.diameter,
+            interface_time: self.interface.time,
+            dt_epoch: self.dt_epoch,
+        }
+        .validate()
+    }
+
+    /// Checks that `law` gives, at the checkpoint's time, exactly the
+    /// recorded interface height and velocity (bit for bit: the same law
+    /// code gives the same numbers). Errors name both values.
+    pub fn check_interface(&self, law: &dyn InterfaceLaw) -> Result<()> {
+        let (h, v) = (law.height(self.time), law.velocity(self.time));
+        if h.to_bits() != self.interface.height.to_bits() || v.to_bits() != self.interface.velocity.to_bits() {
+            return Err(Error::Mismatch {
+                what: "interface law",
+                expected: format!("h = {h:e} m, dh/dt = {v:e} m/s at t = {:e} s (this scene's law)", self.time),
+                found: format!(
+                    "h = {:e} m, dh/dt = {:e} m/s (recorded by the checkpoint's law: {})",
+                    self.interface.height, self.interface.velocity, self.interface.law
+                ),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// A sequence serialized from an iterator, as a `Vec` of its items would
+/// be: `len` items, produced by a clone of `items` for each pass (so a
+/// [`CheckpointRef`] can both check and write it without collecting it).
+#[derive(Debug, Clone)]
+pub struct SeqOf<I> {
+    len: usize,
+    items: I,
+}
+
+impl<I: Iterator + Clone> SeqOf<I> {
+    /// The `len` items of `items`. Serializing fails if `items` yields
+    /// another number of them.
+    #[must_use]
+    pub fn new(len: usize, items: I) -> Self {
+        Self { len, items }
+    }
+    /// Number of items.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.len
+    }
+    /// Whether there are none.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+    /// The items (a fresh pass).
+    #[must_use]
+    pub fn iter(&self) -> I {
+        self.items.clone()
+    }
+}
+
+impl<I> Serialize for SeqOf<I>
+where
+    I: Iterator + Clone,
+    I::Item: Serialize,
+{
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::{Error as _, SerializeSeq};
+        let mut seq = serializer.serialize_seq(Some(self.len))?;
+        let mut n = 0usize;
+        for item in self.items.clone() {
+            n += 1;
+            if n > self.len {
+                break;
+            }
+            seq.serialize_element(&item)?;
+        }
+        if n != self.len {
+            return Err(S::Error::custom(format!("a sequence announced {} items but has {n} or more", self.len)));
+        }
+        seq.end()
+    }
+}
+
+/// A [`Checkpoint`] that borrows the run's state instead of copying it:
+/// the particle arrays, forces and list reference by reference, the pair
+/// and wall histories as sequences read from the engine's stores while
+/// they are written. Serialized (with any serde format), it gives the
+/// bytes of the [`Checkpoint`] it stands for, field by field, so a file
+/// written from it reads back as that `Checkpoint`.
+///
+/// Writing a run's state through it needs no second copy of that state
+/// in memory (a checkpoint of a late-phase film holds ≈ 1.2 KB per sphere).
+/// `Simulation::checkpoint_ref` makes one; dryfilm-io writes it.
+/// `pair_histories` are `(pair key, H)` sorted by key, `wall_histories`
+/// one `W` per sphere in storage order, as in [`Checkpoint`].
+#[derive(Debug, Serialize)]
+#[serde(rename = "Checkpoint")]
+pub struct CheckpointRef<'a, P, Wl> {
+    /// See [`Checkpoint::particles`].
+    pub particles: &'a Particles,
+    /// See [`Checkpoint::pair_histories`] (sorted by key).
+    pub pair_histories: P,
+    /// See [`Checkpoint::wall_histories`].
+    pub wall_histories: Wl,
+    /// Steps taken.
+    pub step: u64,
+    /// Simulated time \[s\].
+    pub time: f64,
+    /// Time step \[s\].
+    pub dt: f64,
+    /// Seed of the Brownian noise.
+    pub seed: u64,
+    /// Interface state at `time`.
+    pub interface: InterfaceRecord,
+    /// Integrator name.
+    pub integrator: &'a str,
+    /// The box.
+    pub domain: Domain,
+    /// Reference diameter d for h/d \[m\].
+    pub diameter: f64,
+    /// Systematic forces \[N\] (empty: not stored).
+    pub forces: &'a [Vec3],
+    /// Systematic torques \[N m\] (empty: not stored).
+    pub torques: &'a [Vec3],
+    /// See [`Checkpoint::extra`].
+    pub extra: BTreeMap<String, Vec<u8>>,
+    /// Who wrote it.
+    pub created_by: String,
+    /// See [`Checkpoint::list_reference`] \[m\].
+    pub list_reference: &'a [Vec3],
+    /// See [`Checkpoint::many_state`].
+    pub many_state: ForceState,
+    /// See [`Checkpoint::dt_epoch`].
+    pub dt_epoch: (u64, f64),
+}
+
+impl<'a, H, W, PI, WI> CheckpointRef<'a, SeqOf<PI>, SeqOf<WI>>
+where
+    H: History,
+    W: History,
+    PI: Iterator<Item = (u64, H)> + Clone,
+    WI: Iterator<Item = W> + Clone,
+{
+    /// The state of `particles` in `domain` at `step`, `time` \[s\] with time
+    /// step `dt` \[s\] and noise `seed`, with these histories; the other
+    /// fields as [`Checkpoint::new`] sets them (fill in the rest).
+    #[must_use]
+    pub fn new(
+        particles: &'a Particles,
+        pair_histories: SeqOf<PI>,
+        wall_histories: SeqOf<WI>,
+        (domain, step, time, dt, seed): (Domain, u64, f64, f64, u64),
+    ) -> Self {
+        Self {
+            particles,
+            pair_histories,
+            wall_histories,
+            step,
+            time,
+            dt,
+            seed,
+            interface: InterfaceRecord { time, height: f64::INFINITY, velocity: 0.0, law: "none".into() },
+            integrator: "",
+            domain,
+            diameter: mean_diameter(particles),
+            forces: &[],
+            torques: &[],
+            extra: BTreeMap::new(),
+            created_by: concat!("dryfilm ", env!("CARGO_PKG_VERSION")).to_string(),
+            list_reference: &[],
+            many_state: ForceState::empty(),
+            dt_epoch: (0, 0.0),
+        }
+    }
+
+    /// [`Checkpoint::validate`] of the state this stands for, without
+    /// copying it.
+    pub fn validate(&self) -> Result<()> {
+        StateParts {
+            particles: self.particles,
+            pair_keys: self.pair_histories.iter().map(|e| e.0),
+            wall_histories: self.wall_histories.len(),
+            forces: self.forces.len(),
+            torques: self.torques.len(),
+            list_reference: self.list_reference,
+            step: self.step,
+            time: self.time,
+            dt: self.dt,
+            diameter: self.diameter,
+            interface_time: self.interface.time,
+            dt_epoch: self.dt_epoch,
+        }
+        .validate()
+    }
+
+    /// The owned [`Checkpoint`] (a copy of everything).
+    #[must_use]
+    pub fn to_checkpoint(&self) -> Checkpoint<H, W> {
+        Checkpoint {
+            particles: self.particles.clone(),
+            pair_histories: self.pair_histories.iter().collect(),
+            wall_histories: self.wall_histories.iter().collect(),
+            step: self.step,
+            time: self.time,
+            dt: self.dt,
+            seed: self.seed,
+            interface: self.interface.clone(),
+            integrator: self.integrator.to_string(),
+            domain: self.domain,
+            diameter: self.diameter,
+            forces: self.forces.to_vec(),
+            torques: self.torques.to_vec(),
+            extra: self.extra.clone(),
+            created_by: self.created_by.clone(),
+            list_reference: self.list_reference.to_vec(),
+            many_state: self.many_state.clone(),
+            dt_epoch: self.dt_epoch,
+        }
+    }
+}
+
+/// What [`Checkpoint::validate`] checks, borrowed: the same checks serve
+/// an owned [`Checkpoint`] and a [`CheckpointRef`].
+struct StateParts<'a, K: Iterator<Item = u64>> {
+    particles: &'a Particles,
+    /// The pair histories' keys.
+    pair_keys: K,
+    /// Counts of the wall histories, forces and torques.
+    wall_histories: usize,
+    forces: usize,
+    torques: usize,
+    list_reference: &'a [Vec3],
+    step: u64,
+    time: f64,
+    dt: f64,
+    diameter: f64,
+    interface_time: f64,
+    dt_epoch: (u64, f64),
+}
+
+impl<K: Iterator<Item = u64>> StateParts<'_, K> {
+    /// See [`Checkpoint::validate`].
+    fn validate(self) -> Result<()> {
         let bad = |s: String| Err(Error::malformed("checkpoint", s));
-        let p = &self.particles;
+        let p = self.particles;
         let n = p.len();
         let lens = [
             ("vel", p.vel().len()),
@@ -290,22 +547,22 @@ impl<H: History, W: History> Checkpoint<H, W> {
                 }
             }
         }
-        if self.wall_histories.len() != n {
-            return bad(format!("{} wall histories for {n} particles", self.wall_histories.len()));
+        if self.wall_histories != n {
+            return bad(format!("{} wall histories for {n} particles", self.wall_histories));
         }
-        let mut keys = HashSet::with_capacity(self.pair_histories.len());
-        for (key, _) in &self.pair_histories {
-            if !keys.insert(*key) {
+        let mut keys = HashSet::with_capacity(self.pair_keys.size_hint().0);
+        for key in self.pair_keys {
+            if !keys.insert(key) {
                 return bad(format!("pair history key {key:#x} appears twice"));
             }
-            let (lo, hi) = ((key >> 32) as ParticleId, (*key & 0xffff_ffff) as ParticleId);
+            let (lo, hi) = ((key >> 32) as ParticleId, (key & 0xffff_ffff) as ParticleId);
             if lo >= hi || !ids.contains(&lo) || !ids.contains(&hi) {
                 return bad(format!("pair history key {key:#x} (ids {lo}, {hi}) does not name two existing particles"));
             }
         }
-        for (name, v) in [("forces", &self.forces), ("torques", &self.torques)] {
-            if !v.is_empty() && v.len() != n {
-                return bad(format!("{} {name} for {n} particles", v.len()));
+        for (name, len) in [("forces", self.forces), ("torques", self.torques)] {
+            if len != 0 && len != n {
+                return bad(format!("{len} {name} for {n} particles",));
             }
         }
         if !self.list_reference.is_empty() {
@@ -336,29 +593,11 @@ impl<H: History, W: History> Checkpoint<H, W> {
         if n > 0 && !(self.diameter.is_finite() && self.diameter > 0.0) {
             return bad(format!("reference diameter {} is not positive and finite", self.diameter));
         }
-        if self.interface.time.to_bits() != self.time.to_bits() {
+        if self.interface_time.to_bits() != self.time.to_bits() {
             return bad(format!(
                 "interface record time {} differs from the checkpoint time {}",
-                self.interface.time, self.time
+                self.interface_time, self.time
             ));
-        }
-        Ok(())
-    }
-
-    /// Checks that `law` gives, at the checkpoint's time, exactly the
-    /// recorded interface height and velocity (bit for bit: the same law
-    /// code gives the same numbers). Errors name both values.
-    pub fn check_interface(&self, law: &dyn InterfaceLaw) -> Result<()> {
-        let (h, v) = (law.height(self.time), law.velocity(self.time));
-        if h.to_bits() != self.interface.height.to_bits() || v.to_bits() != self.interface.velocity.to_bits() {
-            return Err(Error::Mismatch {
-                what: "interface law",
-                expected: format!("h = {h:e} m, dh/dt = {v:e} m/s at t = {:e} s (this scene's law)", self.time),
-                found: format!(
-                    "h = {:e} m, dh/dt = {:e} m/s (recorded by the checkpoint's law: {})",
-                    self.interface.height, self.interface.velocity, self.interface.law
-                ),
-            });
         }
         Ok(())
     }

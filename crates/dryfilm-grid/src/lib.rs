@@ -55,4 +55,4 @@ mod verlet;
 pub use cells::{spatial_order, CellGrid, GridQuery};
 pub use radial::{radial_pair_force, RadialList};
 pub use slots::{SlotStore, SlotsMut, SLOT_BLOCK};
-pub use verlet::{PairList, PairStats};
+pub use verlet::{PairList, PairStats, SortedHistories};

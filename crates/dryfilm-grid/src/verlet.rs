@@ -380,6 +380,38 @@ fn chunk_kernel<P: PairForce>(
     st
 }
 
+/// The stored histories of a [`PairList`] as `(pair_key, H)` in key
+/// order, read from the list as they are iterated
+/// ([`PairList::sorted_histories`]).
+#[derive(Debug, Clone)]
+pub struct SortedHistories<'a, H: History> {
+    list: &'a PairList<H>,
+    /// Keys and places: `k < pairs.len()` is listed pair k, otherwise
+    /// pending entry `k − pairs.len()`.
+    order: std::sync::Arc<Vec<(u64, usize)>>,
+    pos: usize,
+}
+
+impl<H: History> Iterator for SortedHistories<'_, H> {
+    type Item = (u64, H);
+    fn next(&mut self) -> Option<(u64, H)> {
+        let &(key, k) = self.order.get(self.pos)?;
+        self.pos += 1;
+        let l = self.list;
+        let h = match k.checked_sub(l.pairs.len()) {
+            Some(j) => l.pending[j].1,
+            None => l.hist.stored_ref(k, l.pairs[k][0].min(l.pairs[k][1]) as usize).copied().unwrap_or_default(),
+        };
+        Some((key, h))
+    }
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let n = self.order.len() - self.pos;
+        (n, Some(n))
+    }
+}
+
+impl<H: History> ExactSizeIterator for SortedHistories<'_, H> {}
+
 impl<H: History> PairList<H> {
     /// An empty list with Verlet skin `skin` \[m\] (> 0 and finite, else
     /// [`Error::InvalidParameter`]).
@@ -862,10 +894,28 @@ impl<H: History> PairList<H> {
     /// checkpoints). Empty for zero-sized histories.
     #[must_use]
     pub fn histories(&self) -> Vec<(u64, H)> {
-        let mut v = self.keyed_histories();
-        v.extend(self.pending.iter().copied());
-        v.sort_unstable_by_key(|e| e.0);
-        v
+        self.sorted_histories().collect()
+    }
+
+    /// What [`histories`](Self::histories) collects, read from the list as
+    /// it is iterated: only the keys and places are held (16 B per history
+    /// instead of 8 + `size_of::<H>()`), so a checkpoint can be written
+    /// without a copy of the histories. Clones share that order.
+    #[must_use]
+    pub fn sorted_histories(&self) -> SortedHistories<'_, H> {
+        let mut order: Vec<(u64, usize)> = self
+            .pairs
+            .iter()
+            .enumerate()
+            .filter_map(|(k, p)| {
+                let h = self.hist.stored_ref(k, p[0].min(p[1]) as usize)?;
+                (*h != H::default()).then(|| (pair_key(self.ref_ids[p[0] as usize], self.ref_ids[p[1] as usize]), k))
+            })
+            .collect();
+        let listed = self.pairs.len();
+        order.extend(self.pending.iter().enumerate().map(|(j, e)| (e.0, listed + j)));
+        order.sort_unstable_by_key(|e| e.0);
+        SortedHistories { list: self, order: std::sync::Arc::new(order), pos: 0 }
     }
 
     /// Replaces all histories by `h` (`(pair_key, H)`, any order; for a repeated

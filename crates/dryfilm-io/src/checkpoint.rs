@@ -47,10 +47,10 @@
 //! file is left behind on success or on error.
 
 use crate::fsutil::{io_err, write_atomic_with};
-pub use dryfilm_core::checkpoint::{Checkpoint, ForceState, InterfaceRecord, StatePart};
+pub use dryfilm_core::checkpoint::{Checkpoint, CheckpointRef, ForceState, InterfaceRecord, SeqOf, StatePart};
 use dryfilm_core::{Domain, Error, History, Particles, Result, Vec3};
 use serde::de::DeserializeOwned;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::{BufWriter, Seek, SeekFrom, Write};
 use std::path::Path;
@@ -123,17 +123,7 @@ pub trait CheckpointFile: Sized {
 
 impl<H: History, W: History> CheckpointFile for Checkpoint<H, W> {
     fn to_bytes(&self) -> Result<Vec<u8>> {
-        let types = (std::any::type_name::<H>(), std::any::type_name::<W>());
-        // the payload is encoded behind the header in the one buffer, and the
-        // header's length and checksum filled in after: no second copy of
-        // the payload (≈ 450–950 B per sphere)
-        let out = header(0, 0).to_vec();
-        let mut out =
-            postcard::to_extend(&(types, self), out).map_err(|e| Error::failed("encoding the checkpoint", e))?;
-        let len = (out.len() - HEADER_LEN) as u64;
-        let crc = crc32(&out[HEADER_LEN..]);
-        out[..HEADER_LEN].copy_from_slice(&header(len, crc));
-        Ok(out)
+        encode::<H, W, _>(self)
     }
 
     fn from_bytes(bytes: &[u8], source: &str) -> Result<Self> {
@@ -212,30 +202,12 @@ impl<H: History, W: History> CheckpointFile for Checkpoint<H, W> {
 
     /// Streams the encoding into the temporary file (the bytes of
     /// [`to_bytes`](CheckpointFile::to_bytes), never all in memory: a
-    /// checkpoint of 10⁶ spheres is 0.45–0.95 GB), the header's length and
+    /// checkpoint of 10⁶ spheres is 0.45–1.2 GB), the header's length and
     /// checksum written last.
     fn write_atomic(&self, path: impl AsRef<Path>) -> Result<()> {
         let path = path.as_ref();
         self.validate().map_err(|e| e.context(format!("checkpoint {}", path.display())))?;
-        let types = (std::any::type_name::<H>(), std::any::type_name::<W>());
-        write_atomic_with(path, |f| {
-            f.write_all(&header(0, 0))?;
-            let mut w =
-                Summing { inner: BufWriter::with_capacity(1 << 20, &mut *f), crc: Crc32::new(), len: 0, failed: None };
-            if let Err(e) = postcard::to_io(&(types, self), &mut w) {
-                // postcard reports a failed write as its own error: pass the
-                // write's on (a full disk must say so)
-                return Err(w
-                    .failed
-                    .take()
-                    .unwrap_or_else(|| std::io::Error::other(format!("encoding the checkpoint: {e}"))));
-            }
-            w.inner.flush()?;
-            let (len, crc) = (w.len, w.crc.finish());
-            drop(w);
-            f.seek(SeekFrom::Start(0))?;
-            f.write_all(&header(len, crc))
-        })
+        stream_atomic::<H, W, _>(path, self)
     }
 
     fn read(path: impl AsRef<Path>) -> Result<Self> {
@@ -243,6 +215,78 @@ impl<H: History, W: History> CheckpointFile for Checkpoint<H, W> {
         let bytes = std::fs::read(path).map_err(|e| io_err(path, e))?;
         Self::from_bytes(&bytes, &path.display().to_string())
     }
+}
+
+/// A [`CheckpointRef`] (a run's state, borrowed) as a file: the same bytes
+/// as [`CheckpointFile`] writes for the [`Checkpoint`] it stands for, so
+/// `Checkpoint::read` reads it back; no copy of the state is made (bring
+/// the trait into scope to call `checkpoint_ref.write_atomic(path)`).
+pub trait CheckpointRefFile {
+    /// The file contents: header + payload.
+    fn to_bytes(&self) -> Result<Vec<u8>>;
+    /// Validates the state, then writes it to `path` atomically, streamed
+    /// (as [`CheckpointFile::write_atomic`]).
+    fn write_atomic(&self, path: impl AsRef<Path>) -> Result<()>;
+}
+
+impl<H, W, PI, WI> CheckpointRefFile for CheckpointRef<'_, SeqOf<PI>, SeqOf<WI>>
+where
+    H: History,
+    W: History,
+    PI: Iterator<Item = (u64, H)> + Clone,
+    WI: Iterator<Item = W> + Clone,
+{
+    fn to_bytes(&self) -> Result<Vec<u8>> {
+        encode::<H, W, _>(self)
+    }
+
+    fn write_atomic(&self, path: impl AsRef<Path>) -> Result<()> {
+        let path = path.as_ref();
+        self.validate().map_err(|e| e.context(format!("checkpoint {}", path.display())))?;
+        stream_atomic::<H, W, _>(path, self)
+    }
+}
+
+/// The type names of the two history types, as the payload starts with them.
+fn types<H, W>() -> (&'static str, &'static str) {
+    (std::any::type_name::<H>(), std::any::type_name::<W>())
+}
+
+/// Header + payload of `state` (a [`Checkpoint`] or a [`CheckpointRef`]
+/// with histories `H`, `W`) in one buffer.
+fn encode<H, W, T: Serialize>(state: &T) -> Result<Vec<u8>> {
+    // the payload is encoded behind the header in the one buffer, and the
+    // header's length and checksum filled in after: no second copy of
+    // the payload (≈ 450–1200 B per sphere)
+    let out = header(0, 0).to_vec();
+    let mut out =
+        postcard::to_extend(&(types::<H, W>(), state), out).map_err(|e| Error::failed("encoding the checkpoint", e))?;
+    let len = (out.len() - HEADER_LEN) as u64;
+    let crc = crc32(&out[HEADER_LEN..]);
+    out[..HEADER_LEN].copy_from_slice(&header(len, crc));
+    Ok(out)
+}
+
+/// Streams header + payload of `state` (see [`encode`]) atomically to `path`.
+fn stream_atomic<H, W, T: Serialize>(path: &Path, state: &T) -> Result<()> {
+    write_atomic_with(path, |f| {
+        f.write_all(&header(0, 0))?;
+        let mut w =
+            Summing { inner: BufWriter::with_capacity(1 << 20, &mut *f), crc: Crc32::new(), len: 0, failed: None };
+        if let Err(e) = postcard::to_io(&(types::<H, W>(), state), &mut w) {
+            // postcard reports a failed write as its own error: pass the
+            // write's on (a full disk must say so)
+            return Err(w
+                .failed
+                .take()
+                .unwrap_or_else(|| std::io::Error::other(format!("encoding the checkpoint: {e}"))));
+        }
+        w.inner.flush()?;
+        let (len, crc) = (w.len, w.crc.finish());
+        drop(w);
+        f.seek(SeekFrom::Start(0))?;
+        f.write_all(&header(len, crc))
+    })
 }
 
 /// The file header: magic, version, flags (0), payload length, CRC-32 of the payload.

@@ -49,8 +49,8 @@ mod snapshot;
 pub mod xyz;
 
 pub use checkpoint::{
-    Checkpoint, CheckpointFile, ForceState, InterfaceRecord, CHECKPOINT_MAGIC, CHECKPOINT_OLDEST_VERSION,
-    CHECKPOINT_VERSION,
+    Checkpoint, CheckpointFile, CheckpointRef, CheckpointRefFile, ForceState, InterfaceRecord, SeqOf, CHECKPOINT_MAGIC,
+    CHECKPOINT_OLDEST_VERSION, CHECKPOINT_VERSION,
 };
 pub use csv::{drying_columns, kinetic_temperature, read_csv, CsvWriter, DryingCsv, TimeSeries};
 pub use fsutil::write_atomic;

@@ -6,7 +6,10 @@ use common::{random_film, temp_dir, Rng};
 use dryfilm_core::{pair_key, ConstantEvaporation, Error, Particles, Vec3};
 use dryfilm_io::checkpoint::StatePart;
 use dryfilm_io::checkpoint::HEADER_LEN;
-use dryfilm_io::{Checkpoint, CheckpointFile, ForceState, InterfaceRecord, CHECKPOINT_MAGIC, CHECKPOINT_VERSION};
+use dryfilm_io::{
+    Checkpoint, CheckpointFile, CheckpointRef, CheckpointRefFile, ForceState, InterfaceRecord, SeqOf, CHECKPOINT_MAGIC,
+    CHECKPOINT_VERSION,
+};
 
 /// Pair history: a tangential spring and a counter; wall history: a spring.
 type H = (Vec3, u32);
@@ -279,6 +282,9 @@ fn inconsistent_states_are_refused_on_write_and_read() {
         f(&mut c);
         let e = c.write_atomic(dir.join("x.ckpt")).unwrap_err().to_string();
         assert!(e.contains(what), "{what}: {e}");
+        // the borrowed form of the same state is refused alike
+        let r = CheckpointRefFile::write_atomic(&borrowed(&c), dir.join("x.ckpt")).unwrap_err().to_string();
+        assert_eq!(r, e, "{what}");
         let bytes = c.to_bytes().unwrap();
         let e = Checkpoint::<H, W>::from_bytes(&bytes, "inv.ckpt").unwrap_err().to_string();
         assert!(e.contains(what) && e.contains("inv.ckpt"), "{what}: {e}");
@@ -359,4 +365,70 @@ fn files_of_format_version_1_are_read_without_the_new_fields() {
     for len in [HEADER_LEN + 1, bytes.len() - 1] {
         assert!(matches!(Checkpoint::<H, W>::from_bytes(&bytes[..len], "v1"), Err(Error::Malformed { .. })));
     }
+}
+
+/// `CheckpointRef` over `c`'s fields, its histories read from `c`'s vectors.
+fn borrowed(
+    c: &Checkpoint<H, W>,
+) -> CheckpointRef<'_, SeqOf<impl Iterator<Item = (u64, H)> + Clone + '_>, SeqOf<impl Iterator<Item = W> + Clone + '_>>
+{
+    let mut r = CheckpointRef::new(
+        &c.particles,
+        SeqOf::new(c.pair_histories.len(), c.pair_histories.iter().copied()),
+        SeqOf::new(c.wall_histories.len(), c.wall_histories.iter().copied()),
+        (c.domain, c.step, c.time, c.dt, c.seed),
+    );
+    r.interface = c.interface.clone();
+    r.integrator = &c.integrator;
+    r.diameter = c.diameter;
+    r.forces = &c.forces;
+    r.torques = &c.torques;
+    r.extra = c.extra.clone();
+    r.created_by = c.created_by.clone();
+    r.list_reference = &c.list_reference;
+    r.many_state = c.many_state.clone();
+    r.dt_epoch = c.dt_epoch;
+    r
+}
+
+/// A borrowed checkpoint (what `dryfilm run` streams to its file) gives
+/// the owned checkpoint's bytes, in memory and in the file, and is checked
+/// as the owned one is before anything is written.
+#[test]
+fn a_borrowed_checkpoint_writes_the_bytes_of_the_owned_one() {
+    let dir = temp_dir("ckpt-ref");
+    let c = sample(40);
+    let r = borrowed(&c);
+    let bytes = c.to_bytes().unwrap();
+    assert!(CheckpointRefFile::to_bytes(&r).unwrap() == bytes);
+    assert_eq!(r.to_checkpoint(), c);
+    let path = dir.join("ref.ckpt");
+    CheckpointRefFile::write_atomic(&r, &path).unwrap();
+    assert!(std::fs::read(&path).unwrap() == bytes);
+    assert_eq!(Checkpoint::<H, W>::read(&path).unwrap(), c);
+
+    // an invalid state: the same error as the owned checkpoint's, no file
+    let mut bad = sample(40);
+    bad.pair_histories.push(bad.pair_histories[0]);
+    let want = bad.validate().unwrap_err().to_string();
+    let r = borrowed(&bad);
+    assert_eq!(r.validate().unwrap_err().to_string(), want);
+    let e = CheckpointRefFile::write_atomic(&r, dir.join("bad.ckpt")).unwrap_err().to_string();
+    assert!(e.contains("appears twice"), "{e}");
+    assert!(!dir.join("bad.ckpt").exists(), "nothing written for an invalid state");
+
+    // a sequence that yields another count than it announced is an
+    // encoding error, not a panic and not a short file
+    let c = sample(5);
+    let r = CheckpointRef::new(
+        &c.particles,
+        SeqOf::new(c.pair_histories.len() + 1, c.pair_histories.iter().copied()),
+        SeqOf::new(c.wall_histories.len(), c.wall_histories.iter().copied()),
+        (c.domain, c.step, c.time, c.dt, c.seed),
+    );
+    let e = CheckpointRefFile::to_bytes(&r).unwrap_err().to_string();
+    assert!(e.contains("encoding the checkpoint"), "{e}");
+    let e = CheckpointRefFile::write_atomic(&r, dir.join("short.ckpt")).unwrap_err().to_string();
+    assert!(e.contains("encoding the checkpoint"), "{e}");
+    assert!(!dir.join("short.ckpt").exists(), "no file for a failed encoding");
 }

@@ -417,15 +417,14 @@ fn main() -> Result<()> {
         }
     }
 
-    // a checkpoint as `dryfilm run` writes one, with the simulation alive:
-    // the peak with the encoded file in memory
-    let c = sim.checkpoint();
+    // a checkpoint as `dryfilm run` writes one, with the simulation alive
+    // (streamed from the state: the peak with it)
     let path = match &args.save_start {
         Some(p) => std::path::PathBuf::from(p),
         None => std::env::temp_dir().join(format!("dryfilm-scaling-{}.ckpt", std::process::id())),
     };
     let t = Instant::now();
-    c.write_atomic(&path)?;
+    sim.write_checkpoint(&path)?;
     let t_ckpt = t.elapsed().as_secs_f64();
     let hwm_ckpt = status_kb("VmHWM");
     let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
@@ -437,6 +436,7 @@ fn main() -> Result<()> {
         size as f64 / n as f64,
         hwm_ckpt as f64 * 1024.0 / n as f64
     );
+    let c = sim.checkpoint();
     drop(sim);
 
     // side by side: 1 thread and T threads from that checkpoint

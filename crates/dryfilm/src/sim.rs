@@ -26,15 +26,15 @@
 pub use crate::builder::Scene;
 use crate::laws::ForceSet;
 use crate::observe::{Frame, Observer};
-use dryfilm_core::checkpoint::{Checkpoint, InterfaceRecord};
+use dryfilm_core::checkpoint::{Checkpoint, CheckpointRef, InterfaceRecord, SeqOf};
 use dryfilm_core::{
     Body, BodyForce, BodyOut, BruteForceQuery, Domain, Environment, Error, Force, History, InterfaceLaw,
     InterfaceState, PairForce, Particles, RadialForce, Result, SystemView, Tag, Vec3, WallForce, WallGeom,
 };
-use dryfilm_grid::{spatial_order, CellGrid, PairList, RadialList, SlotStore, SlotsMut, SLOT_BLOCK};
+use dryfilm_grid::{spatial_order, CellGrid, PairList, RadialList, SlotStore, SlotsMut, SortedHistories, SLOT_BLOCK};
 use dryfilm_integrate::{SphereIntegrator, SphereStep};
 #[cfg(feature = "io")]
-use dryfilm_io::CheckpointFile;
+use dryfilm_io::CheckpointRefFile;
 use std::sync::Arc;
 
 /// Storage is sorted by cell every this many steps (and at the start).
@@ -97,6 +97,28 @@ pub const CHECKPOINT_DRY_KEY: &str = "dry_state";
 pub type PairHistory<F> = <<F as ForceSet>::Pair as PairForce>::History;
 /// History type of a force set's wall laws.
 pub type WallHistory<F> = <<F as ForceSet>::Wall as WallForce>::History;
+/// The pair histories of [`Simulation::checkpoint_ref`]: `(pair key, history)` in key order.
+pub type PairSeq<'a, F> = SeqOf<SortedHistories<'a, PairHistory<F>>>;
+/// The wall histories of [`Simulation::checkpoint_ref`], one per sphere in storage order.
+pub type WallSeq<'a, F> = SeqOf<WallIter<'a, WallHistory<F>>>;
+
+/// The wall histories of a [`Simulation`], read from its store (see [`WallSeq`]).
+#[derive(Debug, Clone)]
+pub struct WallIter<'a, W: History> {
+    store: &'a SlotStore<W>,
+    range: std::ops::Range<usize>,
+}
+
+impl<W: History> Iterator for WallIter<'_, W> {
+    type Item = W;
+    fn next(&mut self) -> Option<W> {
+        let k = self.range.next()?;
+        Some(self.store.get(k, k))
+    }
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        self.range.size_hint()
+    }
+}
 
 /// Per-step diagnostics.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -576,16 +598,33 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
     /// had been taken, and a run restored from the checkpoint follows the
     /// same path, bit for bit.
     pub fn checkpoint(&self) -> Checkpoint<PairHistory<F>, WallHistory<F>> {
-        let mut c = Checkpoint::new(self.particles.clone(), self.domain, self.step, self.time, self.dt, self.seed);
-        c.pair_histories = self.pair_list.histories();
-        c.wall_histories = (0..self.particles.len()).map(|k| self.wall_history.get(k, k)).collect();
+        self.checkpoint_ref().to_checkpoint()
+    }
+
+    /// [`checkpoint`](Self::checkpoint) without the copy: a
+    /// [`CheckpointRef`] that borrows the particle arrays, forces and list
+    /// reference and reads the pair and wall histories from the engine's
+    /// stores while it is written (it holds 16 B per stored pair history
+    /// for their key order, and the many-body laws' saved state). Written
+    /// with dryfilm-io's `CheckpointRefFile`, it gives the same file as the
+    /// `Checkpoint`.
+    pub fn checkpoint_ref(&self) -> CheckpointRef<'_, PairSeq<'_, F>, WallSeq<'_, F>> {
+        let pairs = self.pair_list.sorted_histories();
+        let n = self.particles.len();
+        let walls = SeqOf::new(n, WallIter { store: &self.wall_history, range: 0..n });
+        let mut c = CheckpointRef::new(
+            &self.particles,
+            SeqOf::new(pairs.len(), pairs),
+            walls,
+            (self.domain, self.step, self.time, self.dt, self.seed),
+        );
         c.interface = InterfaceRecord::from_law(self.interface.as_ref(), self.time, "");
-        c.integrator = self.integrator.name().to_string();
+        c.integrator = self.integrator.name();
         c.diameter = self.diameter;
-        c.forces = self.force.clone();
-        c.torques = self.torque.clone();
+        c.forces = &self.force;
+        c.torques = &self.torque;
         if !self.lists_stale {
-            c.list_reference = self.ref_pos.clone();
+            c.list_reference = &self.ref_pos;
         }
         c.many_state = self.laws.many_laws().save_state();
         c.dt_epoch = self.dt_epoch;
@@ -593,10 +632,11 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
         c
     }
 
-    /// Writes [`checkpoint`](Self::checkpoint) atomically (temp file + rename) to `path`.
+    /// Writes [`checkpoint_ref`](Self::checkpoint_ref) atomically (temp
+    /// file + rename, streamed: no copy of the state) to `path`.
     #[cfg(feature = "io")]
     pub fn write_checkpoint(&self, path: impl AsRef<std::path::Path>) -> Result<()> {
-        self.checkpoint().write_atomic(path)
+        self.checkpoint_ref().write_atomic(path)
     }
 
     /// Continues from a checkpoint: replaces the state by the checkpoint's

@@ -16,7 +16,7 @@
 //! one does not.
 #![cfg(feature = "io")]
 
-use dryfilm::io::{CheckpointFile, SceneFile};
+use dryfilm::io::{CheckpointFile, CheckpointRefFile, SceneFile};
 use dryfilm::scenes::{self, FilmCheckpoint, FilmSim};
 
 /// 40 spheres (d = 50 nm) in a 0.4 µm box, placed in a 55 nm film that
@@ -70,8 +70,18 @@ fn check(k: u64, n: u64, threads: usize) {
     let c = b.checkpoint();
     assert!(!c.many_state.is_empty(), "the checkpoint carries the visibility list");
     assert_eq!(c.list_reference.len(), c.particles.len(), "and the positions of the last list build");
+    assert!(!c.pair_histories.is_empty(), "step {k}: the checkpoint must carry pair histories");
     let bytes = c.to_bytes().unwrap();
-    let back = FilmCheckpoint::from_bytes(&bytes, "mem").unwrap();
+    // the borrowed checkpoint, streamed to a file as `dryfilm run` writes
+    // one, gives the owned checkpoint's bytes (serde's derived encoding of
+    // the plain struct is the independent expectation)
+    assert!(b.checkpoint_ref().to_bytes().unwrap() == bytes, "step {k}: the borrowed checkpoint encodes differently");
+    let path = std::env::temp_dir().join(format!("dryfilm-lossless-{}-{k}-{threads}.ckpt", std::process::id()));
+    b.write_checkpoint(&path).unwrap();
+    let file = std::fs::read(&path).unwrap();
+    let _ = std::fs::remove_file(&path);
+    assert!(file == bytes, "step {k}: the streamed file differs from the encoding");
+    let back = FilmCheckpoint::from_bytes(&file, "state.ckpt").unwrap();
     assert_eq!(back, c, "the file carries every field");
     // taking a checkpoint does not change the run
     b.run_steps(n - k).unwrap();
@@ -79,6 +89,9 @@ fn check(k: u64, n: u64, threads: usize) {
 
     let mut r = scenes::restore(&s, &back).unwrap();
     assert_eq!(r.step_count(), k);
+    // restored, before any step (histories of unlisted pairs still pending):
+    // its checkpoint is the one it was restored from
+    assert!(r.checkpoint_ref().to_bytes().unwrap() == bytes, "step {k}: the restored state's checkpoint differs");
     r.run_steps(n - k).unwrap();
     assert_eq!(r.step_count(), n);
     assert!(bits(&a) == bits(&r), "checkpoint at {k}: the restored run left the uninterrupted path");

@@ -206,7 +206,16 @@ impl VisCache {
         let r_min = radius.iter().zip(protr).filter(|(_, &on)| on).map(|(&r, _)| r).fold(f64::INFINITY, f64::min);
         let t = delta * r_min;
         self.threshold2 = t * t;
+        // sized exactly (a record from i is a link unless j's record of i
+        // lists the pair): a list grown by doubling would hold up to twice
+        // its ≈ 3.6 links per protruding sphere, 48 B each
+        let count =
+            found.blocks.iter().flat_map(|b| &b.found).filter(|e| e.i < e.j || found.beta(e.j, e.i).is_none()).count();
         self.links.clear();
+        if self.links.capacity() > count + count / 8 {
+            self.links = Vec::new();
+        }
+        self.links.reserve_exact(count);
         for e in found.blocks.iter().flat_map(|b| &b.found) {
             // (a, b, β_ab, β_ba, separation x_b − x_a), a < b
             let (a, b, b_ab, b_ba, dx, dy) = if e.i < e.j {

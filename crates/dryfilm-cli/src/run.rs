@@ -635,7 +635,7 @@ impl Summarizer<'_> {
 /// Writes `sim`'s checkpoint, streamed from its state (no copy of it).
 fn write_checkpoint(rd: &RunDir, scene: &SceneFile, outputs: &Outputs, sim: &FilmSim) -> dryfilm::Result<()> {
     let mut c = sim.checkpoint_ref();
-    rundir::stamp(&mut c.extra, scene);
+    rundir::stamp(c.extra.to_mut(), scene);
     // The journal first: the outputs must hold every record up to the checkpoint's step.
     outputs.sync()?;
     c.write_atomic(rd.file(rundir::CHECKPOINT))

@@ -17,7 +17,10 @@
 use crate::{Domain, Error, History, InterfaceLaw, ParticleId, Particles, Result, Vec3};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use std::collections::{BTreeMap, HashSet};
+use std::iter::Copied;
+use std::slice;
 
 /// What a checkpoint records about the interface: the law itself is code,
 /// so the file keeps its state at the checkpoint time for a consistency
@@ -252,21 +255,33 @@ impl<H: History, W: History> Checkpoint<H, W> {
     /// one finite position per sphere; time, the dt epoch, dt, the
     /// reference diameter and the interface record consistent.
     pub fn validate(&self) -> Result<()> {
-        StateParts {
+        self.borrowed().validate()
+    }
+
+    /// This checkpoint as a [`CheckpointRef`] (borrowed, nothing copied but
+    /// the interface record).
+    #[must_use]
+    pub fn borrowed(&self) -> BorrowedCheckpoint<'_, H, W> {
+        CheckpointRef {
             particles: &self.particles,
-            pair_keys: self.pair_histories.iter().map(|e| e.0),
-            wall_histories: self.wall_histories.len(),
-            forces: self.forces.len(),
-            torques: self.torques.len(),
-            list_reference: &self.list_reference,
+            pair_histories: SeqOf::new(self.pair_histories.len(), self.pair_histories.iter().copied()),
+            wall_histories: SeqOf::new(self.wall_histories.len(), self.wall_histories.iter().copied()),
             step: self.step,
             time: self.time,
             dt: self.dt,
+            seed: self.seed,
+            interface: self.interface.clone(),
+            integrator: &self.integrator,
+            domain: self.domain,
             diameter: self.diameter,
-            interface_time: self.interface.time,
+            forces: &self.forces,
+            torques: &self.torques,
+            extra: Cow::Borrowed(&self.extra),
+            created_by: Cow::Borrowed(&self.created_by),
+            list_reference: &self.list_reference,
+            many_state: Cow::Borrowed(&self.many_state),
             dt_epoch: self.dt_epoch,
         }
-        .validate()
     }
 
     /// Checks that `law` gives, at the checkpoint's time, exactly the
@@ -287,6 +302,10 @@ impl<H: History, W: History> Checkpoint<H, W> {
         Ok(())
     }
 }
+
+/// [`Checkpoint::borrowed`]: a [`CheckpointRef`] over an owned checkpoint's vectors.
+pub type BorrowedCheckpoint<'a, H, W> =
+    CheckpointRef<'a, SeqOf<Copied<slice::Iter<'a, (u64, H)>>>, SeqOf<Copied<slice::Iter<'a, W>>>>;
 
 /// A sequence serialized from an iterator, as a `Vec` of its items would
 /// be: `len` items, produced by a clone of `items` for each pass (so a
@@ -386,13 +405,13 @@ pub struct CheckpointRef<'a, P, Wl> {
     /// Systematic torques \[N m\] (empty: not stored).
     pub torques: &'a [Vec3],
     /// See [`Checkpoint::extra`].
-    pub extra: BTreeMap<String, Vec<u8>>,
+    pub extra: Cow<'a, BTreeMap<String, Vec<u8>>>,
     /// Who wrote it.
-    pub created_by: String,
+    pub created_by: Cow<'a, str>,
     /// See [`Checkpoint::list_reference`] \[m\].
     pub list_reference: &'a [Vec3],
     /// See [`Checkpoint::many_state`].
-    pub many_state: ForceState,
+    pub many_state: Cow<'a, ForceState>,
     /// See [`Checkpoint::dt_epoch`].
     pub dt_epoch: (u64, f64),
 }
@@ -428,10 +447,10 @@ where
             diameter: mean_diameter(particles),
             forces: &[],
             torques: &[],
-            extra: BTreeMap::new(),
-            created_by: concat!("dryfilm ", env!("CARGO_PKG_VERSION")).to_string(),
+            extra: Cow::Owned(BTreeMap::new()),
+            created_by: Cow::Borrowed(concat!("dryfilm ", env!("CARGO_PKG_VERSION"))),
             list_reference: &[],
-            many_state: ForceState::empty(),
+            many_state: Cow::Owned(ForceState::empty()),
             dt_epoch: (0, 0.0),
         }
     }
@@ -473,10 +492,10 @@ where
             diameter: self.diameter,
             forces: self.forces.to_vec(),
             torques: self.torques.to_vec(),
-            extra: self.extra.clone(),
-            created_by: self.created_by.clone(),
+            extra: self.extra.clone().into_owned(),
+            created_by: self.created_by.clone().into_owned(),
             list_reference: self.list_reference.to_vec(),
-            many_state: self.many_state.clone(),
+            many_state: self.many_state.clone().into_owned(),
             dt_epoch: self.dt_epoch,
         }
     }

@@ -36,7 +36,7 @@ pub mod units;
 /// Three-vector of `f64` (glam's `DVec3`): positions \[m\], velocities \[m/s\], forces \[N\]…
 pub type Vec3 = glam::DVec3;
 
-pub use checkpoint::{Checkpoint, CheckpointRef, ForceState, InterfaceRecord, SeqOf, StatePart};
+pub use checkpoint::{BorrowedCheckpoint, Checkpoint, CheckpointRef, ForceState, InterfaceRecord, SeqOf, StatePart};
 pub use domain::Domain;
 pub use error::{Error, Result};
 pub use force::{

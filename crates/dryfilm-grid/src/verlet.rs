@@ -400,7 +400,7 @@ impl<H: History> Iterator for SortedHistories<'_, H> {
         let l = self.list;
         let h = match k.checked_sub(l.pairs.len()) {
             Some(j) => l.pending[j].1,
-            None => l.hist.stored_ref(k, l.pairs[k][0].min(l.pairs[k][1]) as usize).copied().unwrap_or_default(),
+            None => l.listed_history(k),
         };
         Some((key, h))
     }
@@ -692,14 +692,21 @@ impl<H: History> PairList<H> {
 
     /// The listed pairs' stored non-default histories as `(pair_key, H)`, in list order.
     fn keyed_histories(&self) -> Vec<(u64, H)> {
-        self.pairs
-            .iter()
-            .enumerate()
-            .filter_map(|(k, p)| {
-                let h = self.hist.stored_ref(k, p[0].min(p[1]) as usize)?;
-                (*h != H::default()).then(|| (pair_key(self.ref_ids[p[0] as usize], self.ref_ids[p[1] as usize]), *h))
-            })
-            .collect()
+        self.keyed_places().map(|(key, k)| (key, self.listed_history(k))).collect()
+    }
+
+    /// `(pair_key, k)` of each listed pair k with a stored non-default history, in list order.
+    fn keyed_places(&self) -> impl Iterator<Item = (u64, usize)> + '_ {
+        self.pairs.iter().enumerate().filter_map(|(k, p)| {
+            let h = self.hist.stored_ref(k, p[0].min(p[1]) as usize)?;
+            (*h != H::default()).then(|| (pair_key(self.ref_ids[p[0] as usize], self.ref_ids[p[1] as usize]), k))
+        })
+    }
+
+    /// The history of listed pair k (`Default` without a stored one).
+    fn listed_history(&self, k: usize) -> H {
+        let p = self.pairs[k];
+        self.hist.stored_ref(k, p[0].min(p[1]) as usize).copied().unwrap_or_default()
     }
 
     fn valid_for(&self, n: usize, domain: &Domain, cutoff: f64) -> bool {
@@ -903,15 +910,7 @@ impl<H: History> PairList<H> {
     /// without a copy of the histories. Clones share that order.
     #[must_use]
     pub fn sorted_histories(&self) -> SortedHistories<'_, H> {
-        let mut order: Vec<(u64, usize)> = self
-            .pairs
-            .iter()
-            .enumerate()
-            .filter_map(|(k, p)| {
-                let h = self.hist.stored_ref(k, p[0].min(p[1]) as usize)?;
-                (*h != H::default()).then(|| (pair_key(self.ref_ids[p[0] as usize], self.ref_ids[p[1] as usize]), k))
-            })
-            .collect();
+        let mut order: Vec<(u64, usize)> = self.keyed_places().collect();
         let listed = self.pairs.len();
         order.extend(self.pending.iter().enumerate().map(|(j, e)| (e.0, listed + j)));
         order.sort_unstable_by_key(|e| e.0);

@@ -283,7 +283,7 @@ fn inconsistent_states_are_refused_on_write_and_read() {
         let e = c.write_atomic(dir.join("x.ckpt")).unwrap_err().to_string();
         assert!(e.contains(what), "{what}: {e}");
         // the borrowed form of the same state is refused alike
-        let r = CheckpointRefFile::write_atomic(&borrowed(&c), dir.join("x.ckpt")).unwrap_err().to_string();
+        let r = CheckpointRefFile::write_atomic(&c.borrowed(), dir.join("x.ckpt")).unwrap_err().to_string();
         assert_eq!(r, e, "{what}");
         let bytes = c.to_bytes().unwrap();
         let e = Checkpoint::<H, W>::from_bytes(&bytes, "inv.ckpt").unwrap_err().to_string();
@@ -367,30 +367,6 @@ fn files_of_format_version_1_are_read_without_the_new_fields() {
     }
 }
 
-/// `CheckpointRef` over `c`'s fields, its histories read from `c`'s vectors.
-fn borrowed(
-    c: &Checkpoint<H, W>,
-) -> CheckpointRef<'_, SeqOf<impl Iterator<Item = (u64, H)> + Clone + '_>, SeqOf<impl Iterator<Item = W> + Clone + '_>>
-{
-    let mut r = CheckpointRef::new(
-        &c.particles,
-        SeqOf::new(c.pair_histories.len(), c.pair_histories.iter().copied()),
-        SeqOf::new(c.wall_histories.len(), c.wall_histories.iter().copied()),
-        (c.domain, c.step, c.time, c.dt, c.seed),
-    );
-    r.interface = c.interface.clone();
-    r.integrator = &c.integrator;
-    r.diameter = c.diameter;
-    r.forces = &c.forces;
-    r.torques = &c.torques;
-    r.extra = c.extra.clone();
-    r.created_by = c.created_by.clone();
-    r.list_reference = &c.list_reference;
-    r.many_state = c.many_state.clone();
-    r.dt_epoch = c.dt_epoch;
-    r
-}
-
 /// A borrowed checkpoint (what `dryfilm run` streams to its file) gives
 /// the owned checkpoint's bytes, in memory and in the file, and is checked
 /// as the owned one is before anything is written.
@@ -398,7 +374,7 @@ fn borrowed(
 fn a_borrowed_checkpoint_writes_the_bytes_of_the_owned_one() {
     let dir = temp_dir("ckpt-ref");
     let c = sample(40);
-    let r = borrowed(&c);
+    let r = c.borrowed();
     let bytes = c.to_bytes().unwrap();
     assert!(CheckpointRefFile::to_bytes(&r).unwrap() == bytes);
     assert_eq!(r.to_checkpoint(), c);
@@ -411,7 +387,7 @@ fn a_borrowed_checkpoint_writes_the_bytes_of_the_owned_one() {
     let mut bad = sample(40);
     bad.pair_histories.push(bad.pair_histories[0]);
     let want = bad.validate().unwrap_err().to_string();
-    let r = borrowed(&bad);
+    let r = bad.borrowed();
     assert_eq!(r.validate().unwrap_err().to_string(), want);
     let e = CheckpointRefFile::write_atomic(&r, dir.join("bad.ckpt")).unwrap_err().to_string();
     assert!(e.contains("appears twice"), "{e}");

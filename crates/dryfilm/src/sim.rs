@@ -626,9 +626,9 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
         if !self.lists_stale {
             c.list_reference = &self.ref_pos;
         }
-        c.many_state = self.laws.many_laws().save_state();
+        c.many_state = std::borrow::Cow::Owned(self.laws.many_laws().save_state());
         c.dt_epoch = self.dt_epoch;
-        c.extra.insert(CHECKPOINT_DRY_KEY.into(), self.tags.iter().map(|t| u8::from(t.is_dry())).collect());
+        c.extra.to_mut().insert(CHECKPOINT_DRY_KEY.into(), self.tags.iter().map(|t| u8::from(t.is_dry())).collect());
         c
     }
 

@@ -163,6 +163,9 @@ impl ForceState {
     }
 }
 
+/// Who writes a checkpoint by default (`created_by`).
+const CREATED_BY: &str = concat!("dryfilm ", env!("CARGO_PKG_VERSION"));
+
 /// The whole state of a run.
 ///
 /// `H` is the pair-force history type (`PairForce::History` of the scene's
@@ -240,7 +243,7 @@ impl<H: History, W: History> Checkpoint<H, W> {
             forces: Vec::new(),
             torques: Vec::new(),
             extra: BTreeMap::new(),
-            created_by: concat!("dryfilm ", env!("CARGO_PKG_VERSION")).to_string(),
+            created_by: CREATED_BY.to_string(),
             list_reference: Vec::new(),
             many_state: ForceState::empty(),
             dt_epoch: (0, 0.0),
@@ -448,7 +451,7 @@ where
             forces: &[],
             torques: &[],
             extra: Cow::Owned(BTreeMap::new()),
-            created_by: Cow::Borrowed(concat!("dryfilm ", env!("CARGO_PKG_VERSION"))),
+            created_by: Cow::Borrowed(CREATED_BY),
             list_reference: &[],
             many_state: Cow::Owned(ForceState::empty()),
             dt_epoch: (0, 0.0),
@@ -458,71 +461,6 @@ where
     /// [`Checkpoint::validate`] of the state this stands for, without
     /// copying it.
     pub fn validate(&self) -> Result<()> {
-        StateParts {
-            particles: self.particles,
-            pair_keys: self.pair_histories.iter().map(|e| e.0),
-            wall_histories: self.wall_histories.len(),
-            forces: self.forces.len(),
-            torques: self.torques.len(),
-            list_reference: self.list_reference,
-            step: self.step,
-            time: self.time,
-            dt: self.dt,
-            diameter: self.diameter,
-            interface_time: self.interface.time,
-            dt_epoch: self.dt_epoch,
-        }
-        .validate()
-    }
-
-    /// The owned [`Checkpoint`] (a copy of everything).
-    #[must_use]
-    pub fn to_checkpoint(&self) -> Checkpoint<H, W> {
-        Checkpoint {
-            particles: self.particles.clone(),
-            pair_histories: self.pair_histories.iter().collect(),
-            wall_histories: self.wall_histories.iter().collect(),
-            step: self.step,
-            time: self.time,
-            dt: self.dt,
-            seed: self.seed,
-            interface: self.interface.clone(),
-            integrator: self.integrator.to_string(),
-            domain: self.domain,
-            diameter: self.diameter,
-            forces: self.forces.to_vec(),
-            torques: self.torques.to_vec(),
-            extra: self.extra.clone().into_owned(),
-            created_by: self.created_by.clone().into_owned(),
-            list_reference: self.list_reference.to_vec(),
-            many_state: self.many_state.clone().into_owned(),
-            dt_epoch: self.dt_epoch,
-        }
-    }
-}
-
-/// What [`Checkpoint::validate`] checks, borrowed: the same checks serve
-/// an owned [`Checkpoint`] and a [`CheckpointRef`].
-struct StateParts<'a, K: Iterator<Item = u64>> {
-    particles: &'a Particles,
-    /// The pair histories' keys.
-    pair_keys: K,
-    /// Counts of the wall histories, forces and torques.
-    wall_histories: usize,
-    forces: usize,
-    torques: usize,
-    list_reference: &'a [Vec3],
-    step: u64,
-    time: f64,
-    dt: f64,
-    diameter: f64,
-    interface_time: f64,
-    dt_epoch: (u64, f64),
-}
-
-impl<K: Iterator<Item = u64>> StateParts<'_, K> {
-    /// See [`Checkpoint::validate`].
-    fn validate(self) -> Result<()> {
         let bad = |s: String| Err(Error::malformed("checkpoint", s));
         let p = self.particles;
         let n = p.len();
@@ -566,11 +504,11 @@ impl<K: Iterator<Item = u64>> StateParts<'_, K> {
                 }
             }
         }
-        if self.wall_histories != n {
-            return bad(format!("{} wall histories for {n} particles", self.wall_histories));
+        if self.wall_histories.len() != n {
+            return bad(format!("{} wall histories for {n} particles", self.wall_histories.len()));
         }
-        let mut keys = HashSet::with_capacity(self.pair_keys.size_hint().0);
-        for key in self.pair_keys {
+        let mut keys = HashSet::with_capacity(self.pair_histories.len());
+        for (key, _) in self.pair_histories.iter() {
             if !keys.insert(key) {
                 return bad(format!("pair history key {key:#x} appears twice"));
             }
@@ -579,7 +517,7 @@ impl<K: Iterator<Item = u64>> StateParts<'_, K> {
                 return bad(format!("pair history key {key:#x} (ids {lo}, {hi}) does not name two existing particles"));
             }
         }
-        for (name, len) in [("forces", self.forces), ("torques", self.torques)] {
+        for (name, len) in [("forces", self.forces.len()), ("torques", self.torques.len())] {
             if len != 0 && len != n {
                 return bad(format!("{len} {name} for {n} particles",));
             }
@@ -612,13 +550,38 @@ impl<K: Iterator<Item = u64>> StateParts<'_, K> {
         if n > 0 && !(self.diameter.is_finite() && self.diameter > 0.0) {
             return bad(format!("reference diameter {} is not positive and finite", self.diameter));
         }
-        if self.interface_time.to_bits() != self.time.to_bits() {
+        if self.interface.time.to_bits() != self.time.to_bits() {
             return bad(format!(
                 "interface record time {} differs from the checkpoint time {}",
-                self.interface_time, self.time
+                self.interface.time, self.time
             ));
         }
         Ok(())
+    }
+
+    /// The owned [`Checkpoint`] (a copy of everything).
+    #[must_use]
+    pub fn to_checkpoint(&self) -> Checkpoint<H, W> {
+        Checkpoint {
+            particles: self.particles.clone(),
+            pair_histories: self.pair_histories.iter().collect(),
+            wall_histories: self.wall_histories.iter().collect(),
+            step: self.step,
+            time: self.time,
+            dt: self.dt,
+            seed: self.seed,
+            interface: self.interface.clone(),
+            integrator: self.integrator.to_string(),
+            domain: self.domain,
+            diameter: self.diameter,
+            forces: self.forces.to_vec(),
+            torques: self.torques.to_vec(),
+            extra: self.extra.clone().into_owned(),
+            created_by: self.created_by.clone().into_owned(),
+            list_reference: self.list_reference.to_vec(),
+            many_state: self.many_state.clone().into_owned(),
+            dt_epoch: self.dt_epoch,
+        }
     }
 }
 

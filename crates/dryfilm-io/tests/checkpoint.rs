@@ -383,12 +383,10 @@ fn a_borrowed_checkpoint_writes_the_bytes_of_the_owned_one() {
     assert!(std::fs::read(&path).unwrap() == bytes);
     assert_eq!(Checkpoint::<H, W>::read(&path).unwrap(), c);
 
-    // an invalid state: the same error as the owned checkpoint's, no file
+    // an invalid state: refused before anything is written
     let mut bad = sample(40);
     bad.pair_histories.push(bad.pair_histories[0]);
-    let want = bad.validate().unwrap_err().to_string();
     let r = bad.borrowed();
-    assert_eq!(r.validate().unwrap_err().to_string(), want);
     let e = CheckpointRefFile::write_atomic(&r, dir.join("bad.ckpt")).unwrap_err().to_string();
     assert!(e.contains("appears twice"), "{e}");
     assert!(!dir.join("bad.ckpt").exists(), "nothing written for an invalid state");

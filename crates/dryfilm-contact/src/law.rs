@@ -84,24 +84,6 @@ impl TangentialHistory {
     }
 }
 
-/// [`project`] for the MDR springs: exact zeros and springs already in the
-/// plane (the substrate's fixed normal) skip the square root; otherwise the
-/// same rotation into the plane with the magnitude kept.
-#[inline]
-fn project_spring(s: Vec3, n: Vec3) -> Vec3 {
-    let sn = s.dot(n);
-    if sn == 0.0 {
-        return s;
-    }
-    let s2 = s.length_squared();
-    let p2 = s2 - sn * sn;
-    if p2 > 0.0 {
-        (s - sn * n) * (s2 / p2).sqrt()
-    } else {
-        Vec3::ZERO
-    }
-}
-
 /// Rotates `s` into the plane normal to `n` with its magnitude kept.
 #[inline]
 fn project(s: Vec3, n: Vec3) -> Vec3 {
@@ -322,7 +304,6 @@ impl Params {
             w = 2.0 * a / N as f64;
             n_in = N / 2;
         }
-        s[n_in..].fill(Vec3::ZERO);
         // Σ_k (δ − x_k²/R*) over the springs in contact, x_k = (k + ½)w:
         // n δ − (w²/R*) n(4n² − 1)/12 (all terms > 0 since x_k < a)
         let nf = n_in as f64;
@@ -330,19 +311,8 @@ impl Params {
         // 1-D stiffness per spring 2 G_M w = 8 G* w
         let k_spring = 8.0 * self.g_eff * w;
         let lim_per_uz = if uz_sum > 0.0 { cap / (k_spring * uz_sum) } else { 0.0 };
-        let mut sum = Vec3::ZERO;
-        let du = dt * u_t;
-        for (k, sk) in s.iter_mut().enumerate().take(n_in) {
-            let x = (k as f64 + 0.5) * w;
-            let mut v = project_spring(*sk, n) + du;
-            let lim = lim_per_uz * (delta - x * x / r_eff).max(0.0);
-            let v2 = v.length_squared();
-            if v2 > lim * lim {
-                v *= lim / v2.sqrt();
-            }
-            *sk = v;
-            sum += v;
-        }
+        // rotate, advance and clamp the springs in contact, clear the rest
+        let sum = crate::springs::Row { springs: s, n_in, n, du: dt * u_t, w, delta, r_eff, lim_per_uz }.step();
         h.width = w;
         let mut f_t = -k_spring * sum - eta_t * u_t;
         // the springs are within their limits; the dashpot may exceed μ|F_n|

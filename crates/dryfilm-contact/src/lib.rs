@@ -36,6 +36,7 @@
 pub mod error;
 pub mod formulas;
 mod law;
+mod springs;
 
 pub use error::ContactError;
 pub use formulas::{

@@ -5,7 +5,7 @@
 //! backends implement it:
 //!
 //! * [`Scalar4`] here: plain Rust on `[f64; 4]`, any CPU (the fallback);
-//! * an AVX2 backend in `dryfilm-grid`, chosen at run time when the CPU has it.
+//! * an AVX2 backend in [`crate::simd`], chosen at run time when the CPU has it.
 //!
 //! Every operation is an IEEE-754 operation on each lane (no fused
 //! multiply–add, no approximate reciprocals), so both backends produce

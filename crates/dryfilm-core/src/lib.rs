@@ -8,7 +8,8 @@
 //! plain data ([`Checkpoint`]; its file format is dryfilm-io's), the force
 //! traits with their composition ([`force`]), the radial (central,
 //! history-free) laws of the vectorised fast path ([`radial`]) and its
-//! four-lane SIMD vocabulary ([`lanes`]), and force laws derived from a
+//! four-lane SIMD vocabulary ([`lanes`]) with its run-time AVX2 dispatch
+//! ([`simd`]), and force laws derived from a
 //! potential ([`potential`]: write U(gap), get F = −dU/dH by automatic
 //! differentiation).
 //!
@@ -29,6 +30,7 @@ pub mod material;
 pub mod particles;
 pub mod potential;
 pub mod radial;
+pub mod simd;
 #[cfg(feature = "testkit")]
 pub mod testkit;
 pub mod units;

@@ -48,7 +48,8 @@
 mod cells;
 mod minimg;
 mod radial;
-pub mod simd;
+/// Run-time choice of the SIMD backend (re-exported from [`dryfilm_core::simd`]).
+pub use dryfilm_core::simd;
 pub mod slots;
 mod verlet;
 

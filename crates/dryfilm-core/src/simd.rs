@@ -4,13 +4,13 @@
 //!   time through `pulp`): [`Avx2`], four lanes in one 256-bit register.
 //! * anything else: [`Scalar4`], the portable backend.
 //!
-//! Both give bit-identical results (see [`dryfilm_core::lanes`]): the choice
+//! Both give bit-identical results (see [`crate::lanes`]): the choice
 //! changes speed, never results. A plain `cargo build --release` gets the
 //! fast path; no `-C target-cpu=native` is needed. (An AVX-512 machine runs
 //! the AVX2 path: the kernels are four lanes wide.) `DRYFILM_SIMD=portable`
 //! in the environment forces the portable backend (for comparisons).
 
-use dryfilm_core::lanes::{Lanes, Scalar4, LANES};
+use crate::lanes::{Lanes, Scalar4, LANES};
 
 /// A computation generic over the [`Lanes`] backend, run by [`dispatch`].
 pub trait LanesOp {

@@ -224,6 +224,20 @@ mod tests {
         v.iter().map(|x| [x.x.to_bits(), x.y.to_bits(), x.z.to_bits()]).collect()
     }
 
+    /// Steps `c` with the scalar loop, the portable backend and the
+    /// dispatched one; checks that all three agree bit for bit and returns
+    /// the scalar loop's springs.
+    fn same_on_every_backend(c: &Case) -> Result<[Vec3; MDR_SPRINGS], TestCaseError> {
+        let [mut reference, mut portable, mut auto] = [[Vec3::ZERO; MDR_SPRINGS]; 3];
+        let sum_ref = row_scalar(c.row(&mut reference));
+        let sum_portable = c.row(&mut portable).run(Scalar4);
+        let sum_auto = c.row(&mut auto).step();
+        prop_assert_eq!(bits(&reference), bits(&portable));
+        prop_assert_eq!(bits(&reference), bits(&auto));
+        prop_assert_eq!(bits(&[sum_ref, sum_ref]), bits(&[sum_portable, sum_auto]));
+        Ok(reference)
+    }
+
     proptest! {
         /// Both backends give the scalar loop's springs and sum, bit for bit.
         #[test]
@@ -232,15 +246,7 @@ mod tests {
             n_in in 1usize..=MDR_SPRINGS,
             th in 0.0f64..std::f64::consts::PI, ph in -std::f64::consts::PI..std::f64::consts::PI, tilt in prop_oneof![Just(0.0), -0.1f64..0.1],
         ) {
-            let c = Case::new(seed, n_in, (th, ph), tilt);
-            let (mut reference, mut portable, mut auto) = ([Vec3::ZERO; MDR_SPRINGS], [Vec3::ZERO; MDR_SPRINGS], [Vec3::ZERO; MDR_SPRINGS]);
-            let sum_ref = row_scalar(c.row(&mut reference));
-            let sum_portable = c.row(&mut portable).run(Scalar4);
-            let sum_auto = c.row(&mut auto).step();
-            prop_assert_eq!(bits(&reference), bits(&portable));
-            prop_assert_eq!(bits(&reference), bits(&auto));
-            prop_assert_eq!(bits(&[sum_ref]), bits(&[sum_portable]));
-            prop_assert_eq!(bits(&[sum_ref]), bits(&[sum_auto]));
+            same_on_every_backend(&Case::new(seed, n_in, (th, ph), tilt))?;
         }
 
         /// The same on the substrate's fixed normal, where every spring is
@@ -256,14 +262,8 @@ mod tests {
             for sk in &mut c.springs {
                 sk.z = 0.0;
             }
-            let (mut reference, mut portable, mut auto) = ([Vec3::ZERO; MDR_SPRINGS], [Vec3::ZERO; MDR_SPRINGS], [Vec3::ZERO; MDR_SPRINGS]);
-            let sum_ref = row_scalar(c.row(&mut reference));
-            let sum_portable = c.row(&mut portable).run(Scalar4);
-            let sum_auto = c.row(&mut auto).step();
-            prop_assert_eq!(bits(&reference), bits(&portable));
-            prop_assert_eq!(bits(&reference), bits(&auto));
-            prop_assert_eq!(bits(&[sum_ref, sum_ref]), bits(&[sum_portable, sum_auto]));
-            prop_assert!(reference.iter().all(|v| v.z == 0.0));
+            let springs = same_on_every_backend(&c)?;
+            prop_assert!(springs.iter().all(|v| v.z == 0.0));
         }
     }
 

@@ -201,7 +201,8 @@ mod tests {
                 w: a / (n_in as f64 - 0.25),
                 delta,
                 r_eff,
-                lim_per_uz: 0.2 * seed[1].abs(),
+                // from all springs slipping to none (0.002–20 × |seed[1]|)
+                lim_per_uz: 0.2 * seed[1].abs() * 10f64.powf(2.0 * seed[2]),
             }
         }
 

@@ -7,9 +7,9 @@
 //! tangential displacement, and clamp it to its Coulomb limit. Every lane
 //! performs the IEEE operations of the scalar loop in the scalar loop's
 //! order (no fused multiply–add), and the springs' sum is taken in spring
-//! order afterwards, so the result is bit-identical to [`row_scalar`] on
-//! every backend (tested below against the scalar loop, and through the
-//! contact laws' closed-form tests).
+//! order afterwards, so the result is bit-identical to the scalar loop on
+//! every backend (tested below against that loop, `row_scalar` in the
+//! tests, and through the contact laws' closed-form tests).
 //!
 //! Units: displacements \[m\], `w`, `delta`, `r_eff` \[m\], `lim_per_uz`
 //! \[1\] (the Coulomb limit \[m\] of a spring per metre of its normal
@@ -113,49 +113,46 @@ impl LanesOp for Row<'_> {
 }
 
 #[cfg(test)]
-/// The law's `project` for the MDR springs: exact zeros and springs already in the
-/// plane (the substrate's fixed normal) skip the square root; otherwise the
-/// same rotation into the plane with the magnitude kept.
-#[inline]
-fn project_spring(s: Vec3, n: Vec3) -> Vec3 {
-    let sn = s.dot(n);
-    if sn == 0.0 {
-        return s;
-    }
-    let s2 = s.length_squared();
-    let p2 = s2 - sn * sn;
-    if p2 > 0.0 {
-        (s - sn * n) * (s2 / p2).sqrt()
-    } else {
-        Vec3::ZERO
-    }
-}
-
-/// The scalar loop the lanes reproduce (the reference of the tests).
-#[cfg(test)]
-pub(crate) fn row_scalar(row: Row<'_>) -> Vec3 {
-    let s = row.springs;
-    s[row.n_in..].fill(Vec3::ZERO);
-    let mut sum = Vec3::ZERO;
-    for (k, sk) in s.iter_mut().enumerate().take(row.n_in) {
-        let x = (k as f64 + 0.5) * row.w;
-        let mut v = project_spring(*sk, row.n) + row.du;
-        let lim = row.lim_per_uz * (row.delta - x * x / row.r_eff).max(0.0);
-        let v2 = v.length_squared();
-        if v2 > lim * lim {
-            v *= lim / v2.sqrt();
-        }
-        *sk = v;
-        sum += v;
-    }
-    sum
-}
-
-#[cfg(test)]
 mod tests {
     use super::*;
     use dryfilm_core::lanes::Scalar4;
     use proptest::prelude::*;
+
+    /// The scalar loop's rotation of a spring into the plane normal to `n`,
+    /// magnitude kept (the law's code before the lanes): springs already
+    /// in the plane are returned as they are.
+    fn project_spring(s: Vec3, n: Vec3) -> Vec3 {
+        let sn = s.dot(n);
+        if sn == 0.0 {
+            return s;
+        }
+        let s2 = s.length_squared();
+        let p2 = s2 - sn * sn;
+        if p2 > 0.0 {
+            (s - sn * n) * (s2 / p2).sqrt()
+        } else {
+            Vec3::ZERO
+        }
+    }
+
+    /// The law's scalar spring loop before the lanes, which they reproduce.
+    fn row_scalar(row: Row<'_>) -> Vec3 {
+        let s = row.springs;
+        s[row.n_in..].fill(Vec3::ZERO);
+        let mut sum = Vec3::ZERO;
+        for (k, sk) in s.iter_mut().enumerate().take(row.n_in) {
+            let x = (k as f64 + 0.5) * row.w;
+            let mut v = project_spring(*sk, row.n) + row.du;
+            let lim = row.lim_per_uz * (row.delta - x * x / row.r_eff).max(0.0);
+            let v2 = v.length_squared();
+            if v2 > lim * lim {
+                v *= lim / v2.sqrt();
+            }
+            *sk = v;
+            sum += v;
+        }
+        sum
+    }
 
     fn unit(theta: f64, phi: f64) -> Vec3 {
         Vec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos())

@@ -67,7 +67,8 @@ fn portable_forced() -> bool {
 pub fn dispatch<O: LanesOp>(backend: Backend, op: O) -> O::Output {
     #[cfg(target_arch = "x86_64")]
     {
-        if backend.use_avx2() {
+        // one feature check per call (the MDR law calls this per contact)
+        if backend == Backend::Auto && !portable_forced() {
             if let Some(v3) = pulp::x86::V3::try_new() {
                 return v3.vectorize(Wrap(op, v3));
             }

@@ -367,6 +367,12 @@ pub trait Force: Send + Sync {
         0.0
     }
     /// Adds this law's forces and torques \[N, N m\] (indexed by storage).
+    ///
+    /// The engine runs the many-body laws beside the pair and radial laws
+    /// and passes them buffers of their own, zero at the start of each
+    /// evaluation, which it adds to the totals afterwards: `force` and
+    /// `torque` hold only the many-body laws' contributions, never the
+    /// other laws' forces.
     fn accumulate<Q: NeighbourQuery>(
         &mut self,
         sys: &SystemView<'_>,

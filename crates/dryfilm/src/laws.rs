@@ -100,6 +100,9 @@ pub trait ForceSet: Send + Sync {
     fn many_laws(&self) -> &Self::Many;
     /// The many-body laws, mutably (they keep caches).
     fn many_laws_mut(&mut self) -> &mut Self::Many;
+    /// The pair and radial laws with the many-body laws mutably, at once:
+    /// the engine evaluates the three side by side.
+    fn split_mut(&mut self) -> (&Self::Pair, &Self::Radial, &mut Self::Many);
 }
 
 impl<P: PairForce, R: RadialForce, W: WallForce, B: BodyForce, M: Force> ForceSet for Forces<P, R, W, B, M> {
@@ -131,5 +134,9 @@ impl<P: PairForce, R: RadialForce, W: WallForce, B: BodyForce, M: Force> ForceSe
     #[inline(always)]
     fn many_laws_mut(&mut self) -> &mut M {
         &mut self.many
+    }
+    #[inline(always)]
+    fn split_mut(&mut self) -> (&P, &R, &mut M) {
+        (&self.pair, &self.radial, &mut self.many)
     }
 }

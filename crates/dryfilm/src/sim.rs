@@ -227,6 +227,11 @@ pub struct Simulation<F: ForceSet, I: SphereIntegrator> {
     warnings: Vec<String>,
     recommended_dt: Option<f64>,
     many_grid: Option<CellGrid>,
+    /// The many-body laws' forces \[N\] and torques \[N m\] of the current
+    /// evaluation, added to `force` and `torque` after the pair and radial
+    /// sums (empty while no many-body law is active).
+    many_force: Vec<Vec3>,
+    many_torque: Vec<Vec3>,
 }
 
 /// What the sphere pass reduces over the spheres (order-preserving merge).
@@ -470,6 +475,8 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
             warnings: s.warnings,
             recommended_dt: s.recommended_dt,
             many_grid: None,
+            many_force: Vec::new(),
+            many_torque: Vec::new(),
         };
         // The early step while the film starts thicker than its threshold.
         if let Some((dt, x)) = s.early {
@@ -1013,28 +1020,44 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
         if (use_pairs || use_radial) && self.step.is_multiple_of(SORT_EVERY_STEPS) {
             self.sort_storage()?;
         }
-        let pair_law = self.laws.pair_laws();
-        let radial_law = self.laws.radial_laws();
+        let (pair_law, radial_law, many) = self.laws.split_mut();
         if use_pairs || use_radial {
             let rebuild = pass.moved || self.lists_stale;
-            if use_pairs {
-                self.pair_list.update_with_motion(&self.particles, &self.domain, pair_law.cutoff(), rebuild)?;
-            }
-            if use_radial {
-                let cut = radial_law.cutoff();
-                if rebuild || self.radial_list.needs_rebuild_besides_motion(&self.particles, &self.domain, cut) {
-                    self.radial_list.rebuild(&self.particles, &self.domain, cut, parallel)?;
+            // the two lists are independent: with a pool, rebuilt side by side
+            let (pair_list, radial_list) = (&mut self.pair_list, &mut self.radial_list);
+            let (particles, domain) = (&self.particles, &self.domain);
+            let mut pair_update = || -> Result<()> {
+                if use_pairs {
+                    pair_list.update_with_motion(particles, domain, pair_law.cutoff(), rebuild)?;
                 }
-            }
+                Ok(())
+            };
+            let mut radial_update = || -> Result<()> {
+                let cut = radial_law.cutoff();
+                if use_radial && (rebuild || radial_list.needs_rebuild_besides_motion(particles, domain, cut)) {
+                    radial_list.rebuild(particles, domain, cut, parallel)?;
+                }
+                Ok(())
+            };
+            let (a, b) = if parallel && rebuild && use_pairs && use_radial {
+                rayon::join(pair_update, radial_update)
+            } else {
+                (pair_update(), radial_update())
+            };
+            a?;
+            b?;
             if rebuild {
                 self.ref_pos.clear();
                 self.ref_pos.extend_from_slice(self.particles.pos());
                 self.lists_stale = false;
             }
         }
-        // 4. pair laws (with history) and radial laws, side by side (the
-        // pair loop writes the force arrays, the radial laws keep their sums
-        // until `add_to`), then the many-body laws
+        // 4. pair laws (with history), radial laws and many-body laws, side
+        // by side: the pair loop writes the force arrays, the radial laws
+        // keep their sums until `add_to`, the many-body laws add theirs to
+        // buffers of their own; the sums are then added in that order, so
+        // the result does not depend on the thread count
+        let use_many = many.active() && n > 0;
         let (pair_list, radial_list) = (&mut self.pair_list, &mut self.radial_list);
         let (particles, domain, tags) = (&self.particles, &self.domain, &self.tags);
         let (force, torque) = (&mut self.force, &mut self.torque);
@@ -1052,10 +1075,44 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
             }
             Ok(())
         };
-        let (ps, rr) = if parallel && use_pairs && use_radial {
-            rayon::join(pair_job, radial_job)
+        let pair_and_radial = move || {
+            if parallel && use_pairs && use_radial {
+                rayon::join(pair_job, radial_job)
+            } else {
+                (pair_job(), radial_job())
+            }
+        };
+        // Many-body laws see the neighbours through a cell grid, built only
+        // when a law will query it this step (the lateral capillary force
+        // never does: it searches a grid of its own and reads only the ring
+        // width, which is the one the grid would have).
+        let (many_grid, many_force, many_torque) = (&mut self.many_grid, &mut self.many_force, &mut self.many_torque);
+        let env = &env;
+        let mut many_job = move || -> Result<()> {
+            if !use_many {
+                return Ok(());
+            }
+            many_force.clear();
+            many_force.resize(n, Vec3::ZERO);
+            many_torque.clear();
+            many_torque.resize(n, Vec3::ZERO);
+            let ring = (2.0 * particles.max_radius()).max(many.query_radius(particles));
+            let sys = SystemView { particles, domain, env };
+            if many.needs_query(&sys) {
+                let grid = many_grid.get_or_insert_with(CellGrid::default);
+                grid.rebuild(particles, domain, ring)?;
+                let q = grid.query(particles, domain);
+                many.accumulate(&sys, &q, many_force, many_torque)
+            } else {
+                let ring_width = CellGrid::ring_width_for(domain, n, ring).unwrap_or(ring);
+                let q = BruteForceQuery { particles, domain, ring_width };
+                many.accumulate(&sys, &q, many_force, many_torque)
+            }
+        };
+        let ((ps, rr), mr) = if parallel && use_many && (use_pairs || use_radial) {
+            rayon::join(pair_and_radial, many_job)
         } else {
-            (pair_job(), radial_job())
+            (pair_and_radial(), many_job())
         };
         if let Some(ps) = ps? {
             stats.contacts = ps.contacts;
@@ -1066,23 +1123,13 @@ impl<F: ForceSet, I: SphereIntegrator> Simulation<F, I> {
         }
         rr?;
         self.radial_list.add_to(&mut self.force);
-        // Many-body laws see the neighbours through a cell grid, built only
-        // when a law will query it this step (the lateral capillary force
-        // never does: it searches a grid of its own and reads only the ring
-        // width, which is the one the grid would have).
-        let many = self.laws.many_laws_mut();
-        if many.active() && n > 0 {
-            let ring = (2.0 * self.particles.max_radius()).max(many.query_radius(&self.particles));
-            let sys = SystemView { particles: &self.particles, domain: &self.domain, env: &env };
-            if many.needs_query(&sys) {
-                let grid = self.many_grid.get_or_insert_with(CellGrid::default);
-                grid.rebuild(&self.particles, &self.domain, ring)?;
-                let q = grid.query(&self.particles, &self.domain);
-                many.accumulate(&sys, &q, &mut self.force, &mut self.torque)?;
-            } else {
-                let ring_width = CellGrid::ring_width_for(&self.domain, n, ring).unwrap_or(ring);
-                let q = BruteForceQuery { particles: &self.particles, domain: &self.domain, ring_width };
-                many.accumulate(&sys, &q, &mut self.force, &mut self.torque)?;
+        mr?;
+        if use_many {
+            for (f, m) in self.force.iter_mut().zip(&self.many_force) {
+                *f += *m;
+            }
+            for (t, m) in self.torque.iter_mut().zip(&self.many_torque) {
+                *t += *m;
             }
         }
         self.stats = stats;

@@ -4,54 +4,18 @@
 //! bit. The independent expectation is the uninterrupted run itself, which
 //! never takes a checkpoint.
 //!
-//! The scene is the paper's physics ([`scenes::build`] of the
-//! `paper-monolayer` preset, every force on: contact with MDR springs,
-//! DLVO on the radial fast path, vertical and lateral capillary forces with
-//! the preset's visibility-list reuse δ_β = 0.02 r, wall laws, Brownian
-//! noise) in a small box at h/d = 0.8, where every sphere protrudes and the
-//! lateral force serves most steps from its cached visibility list, and
-//! spheres are in contact. Checkpoint steps off and on the storage-sort
+//! The scene is the small late-phase film of `common` (the paper's
+//! physics, every force acting). Checkpoint steps off and on the storage-sort
 //! grid (every 1000 steps) and between neighbour-list rebuilds test that
 //! the restored simulation rebuilds neither list where the uninterrupted
 //! one does not.
 #![cfg(feature = "io")]
 
-use dryfilm::io::{CheckpointFile, CheckpointRefFile, SceneFile};
-use dryfilm::scenes::{self, FilmCheckpoint, FilmSim};
+mod common;
 
-/// 40 spheres (d = 50 nm) in a 0.4 µm box, placed in a 55 nm film that
-/// drains to 40 nm (h/d = 0.8) within the first 500 steps and stays there.
-fn scene(threads: usize) -> SceneFile {
-    let mut s = scenes::preset("paper-monolayer").unwrap();
-    s.domain.lx_nm = 400.0;
-    s.domain.ly_nm = 400.0;
-    let r = s.particles.random.as_mut().unwrap();
-    r.count = 40;
-    r.film_thickness_nm = 55.0;
-    s.interface = dryfilm::io::scene::InterfaceSection {
-        constant_rate: None,
-        tabulated: Some(dryfilm::io::scene::Tabulated { points_us_nm: vec![[0.0, 55.0], [0.005, 40.0]] }),
-    };
-    s.run.threads = threads;
-    s
-}
-
-/// Every f64 of the state as bits (positions, velocities, angular velocities, forces).
-fn bits(sim: &FilmSim) -> Vec<u64> {
-    let p = sim.particles();
-    p.pos()
-        .iter()
-        .chain(p.vel())
-        .chain(p.omega())
-        .chain(sim.forces())
-        .chain(sim.torques())
-        .flat_map(|v| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()])
-        .collect()
-}
-
-fn lateral(sim: &FilmSim) -> &dryfilm::capillary::LateralCapillary {
-    sim.laws().many.as_ref().expect("the preset has the lateral force")
-}
+use common::{bits, lateral, scene};
+use dryfilm::io::{CheckpointFile, CheckpointRefFile};
+use dryfilm::scenes::{self, FilmCheckpoint};
 
 /// Runs `n` steps uninterrupted, and the same scene checkpointed at `k`,
 /// restored from the checkpoint's bytes and run to `n`.

@@ -21,10 +21,34 @@ pub const BYTES_PER_SPHERE: f64 = 1600.0;
 pub const BASE_BYTES: f64 = 16.0 * 1048576.0;
 /// Size of a snapshot picture \[bytes\] (PNG of a 480-pixel-wide panel; typical).
 pub const PICTURE_BYTES: f64 = 150e3;
-/// Most Monte Carlo moves of the placement `check` tries (≈ 10 s).
-pub const MAX_CHECK_MOVES: f64 = 2e7;
-/// Wall time of one placement move \[s\] (measured: 0.19 s for the paper monolayer's 4.2e5 moves).
-pub const SECONDS_PER_MOVE: f64 = 0.45e-6;
+/// Longest placement `check` does itself \[s\] (estimated by
+/// [`placement_seconds`]); a longer one is left to `run`.
+pub const MAX_CHECK_PLACEMENT_S: f64 = 10.0;
+
+/// Wall time of one hard-sphere Monte Carlo move of the placement \[s\]
+/// among `n` spheres: `(n, seconds)` measured with `cargo run --release -p
+/// dryfilm --example placement -- WIDTH_UM 500` (the paper monolayer's
+/// recipe, 500 sweeps; 2-vCPU AMD EPYC; docs/performance.md, "The
+/// placement"). A move costs more in a larger film, whose cells no longer
+/// fit in the cache.
+const MOVE_SECONDS: [(f64, f64); 4] = [(841.0, 0.27e-6), (9978.0, 0.36e-6), (99_716.0, 1.70e-6), (997_779.0, 2.58e-6)];
+
+/// Estimated wall time \[s\] of a placement of `n` spheres with `moves`
+/// Monte Carlo moves: `moves` times the measured cost of one move at `n`
+/// (interpolated in log n between the measured sizes, held beyond them).
+#[must_use]
+pub fn placement_seconds(n: usize, moves: f64) -> f64 {
+    let x = (n.max(1) as f64).ln();
+    let per_move = match MOVE_SECONDS.iter().position(|&(m, _)| x <= m.ln()) {
+        Some(0) => MOVE_SECONDS[0].1,
+        Some(k) => {
+            let ((n0, t0), (n1, t1)) = (MOVE_SECONDS[k - 1], MOVE_SECONDS[k]);
+            t0 + (t1 - t0) * (x - n0.ln()) / (n1.ln() - n0.ln())
+        }
+        None => MOVE_SECONDS[MOVE_SECONDS.len() - 1].1,
+    };
+    moves * per_move
+}
 /// Wall time spent measuring steps for the run-time estimate \[s\] (at most).
 pub const PROBE_SECONDS: f64 = 0.3;
 
@@ -180,12 +204,13 @@ pub fn check(scene: &SceneFile, opts: &CheckOptions) -> CheckReport {
     // The particles (unless the placement alone would take long: then `run` does it).
     if let Some(r) = &scene.particles.random {
         let moves = r.count as f64 * (r.sweeps as f64 + 1.0);
-        if moves > MAX_CHECK_MOVES {
+        let seconds = placement_seconds(r.count, moves);
+        if seconds > MAX_CHECK_PLACEMENT_S {
             d.push(Issue::warning(
                 "particles.random",
                 format!(
                     "the placement was not tried: {moves:.1e} Monte Carlo moves take about {} (`run` does them)",
-                    duration(moves * SECONDS_PER_MOVE)
+                    duration(seconds)
                 ),
             ));
             report.diagnostics = d;

@@ -256,6 +256,17 @@ fn densest_lattice(domain: &Domain, s: f64, z_lo: f64, z_hi: f64) -> Lattice {
     best
 }
 
+/// The distinct periodic neighbours c − 1, c, c + 1 of cell `c` of `n`
+/// (fewer than three when `n` < 3): the first `len` entries, on the stack.
+#[inline]
+fn span(c: usize, n: usize) -> ([usize; 3], usize) {
+    match n {
+        1 => ([0; 3], 1),
+        2 => ([0, 1, 0], 2),
+        _ => ([if c == 0 { n - 1 } else { c - 1 }, c, if c + 1 == n { 0 } else { c + 1 }], 3),
+    }
+}
+
 /// Hard-sphere Monte Carlo in the periodic slab with a cell list.
 struct HardSphereMc<'a> {
     domain: &'a Domain,
@@ -267,7 +278,19 @@ struct HardSphereMc<'a> {
     ncx: usize,
     ncy: usize,
     ncz: usize,
-    cells: Vec<Vec<usize>>,
+    /// The spheres of each cell, with copies of their centres and radii, so
+    /// that an overlap test reads the cells' memory only: at 10⁵–10⁶
+    /// spheres a test otherwise misses the cache on every neighbour's
+    /// position.
+    cells: Vec<Vec<Member>>,
+}
+
+/// A sphere in a cell of [`HardSphereMc`]: index, centre \[m\] and radius \[m\].
+#[derive(Debug, Clone, Copy)]
+struct Member {
+    p: Vec3,
+    r: f64,
+    j: usize,
 }
 
 impl<'a> HardSphereMc<'a> {
@@ -302,9 +325,9 @@ impl<'a> HardSphereMc<'a> {
             ncz,
             cells: vec![Vec::new(); ncx * ncy * ncz],
         };
-        for i in 0..mc.pos.len() {
-            let c = mc.cell_of(mc.pos[i]);
-            mc.cells[c].push(i);
+        for (j, (&p, &r)) in mc.pos.iter().zip(mc.radii).enumerate() {
+            let c = mc.cell_of(p);
+            mc.cells[c].push(Member { p, r, j });
         }
         mc
     }
@@ -328,20 +351,16 @@ impl<'a> HardSphereMc<'a> {
             return false;
         }
         let (cx, cy, cz) = self.coords(p);
-        let span = |c: usize, n: usize| -> Vec<usize> {
-            let mut v: Vec<usize> = (-1i64..=1).map(|o| (c as i64 + o).rem_euclid(n as i64) as usize).collect();
-            v.sort_unstable();
-            v.dedup();
-            v
-        };
-        let zs: Vec<usize> = (cz.saturating_sub(1)..=(cz + 1).min(self.ncz - 1)).collect();
-        for &z in &zs {
-            for &y in &span(cy, self.ncy) {
-                for &x in &span(cx, self.ncx) {
-                    for &j in &self.cells[(z * self.ncy + y) * self.ncx + x] {
-                        if j != i {
-                            let d = self.domain.min_image(self.pos[j] - p);
-                            let lim = r + self.radii[j] + self.clearance;
+        let (xs, nx) = span(cx, self.ncx);
+        let (ys, ny) = span(cy, self.ncy);
+        for z in cz.saturating_sub(1)..=(cz + 1).min(self.ncz - 1) {
+            for &y in &ys[..ny] {
+                let row = (z * self.ncy + y) * self.ncx;
+                for &x in &xs[..nx] {
+                    for m in &self.cells[row + x] {
+                        if m.j != i {
+                            let d = self.domain.min_image(m.p - p);
+                            let lim = r + m.r + self.clearance;
                             if d.length_squared() < lim * lim {
                                 return false;
                             }
@@ -365,9 +384,13 @@ impl<'a> HardSphereMc<'a> {
                 let trial = self.domain.wrap(self.pos[i] + delta);
                 if self.fits(i, trial) {
                     let (old, new) = (self.cell_of(self.pos[i]), self.cell_of(trial));
-                    if old != new {
-                        self.cells[old].retain(|&k| k != i);
-                        self.cells[new].push(i);
+                    if old == new {
+                        if let Some(m) = self.cells[old].iter_mut().find(|m| m.j == i) {
+                            m.p = trial;
+                        }
+                    } else {
+                        self.cells[old].retain(|m| m.j != i);
+                        self.cells[new].push(Member { p: trial, r: self.radii[i], j: i });
                     }
                     self.pos[i] = trial;
                     accepted += 1;
@@ -410,6 +433,22 @@ mod tests {
         // Same seed, same packing; another seed, another one.
         assert_eq!(pos, pack.positions(&d).unwrap());
         assert_ne!(pos, pack.clone().seed(4).positions(&d).unwrap());
+    }
+
+    #[test]
+    fn span_lists_each_periodic_neighbour_cell_once() {
+        // against the set {c − 1, c, c + 1} mod n, sorted and deduplicated
+        for n in 1..7usize {
+            for c in 0..n {
+                let mut want: Vec<usize> = [n + c - 1, c, c + 1].iter().map(|k| k % n).collect();
+                want.sort_unstable();
+                want.dedup();
+                let (cells, len) = span(c, n);
+                let mut got = cells[..len].to_vec();
+                got.sort_unstable();
+                assert_eq!(got, want, "n = {n}, c = {c}");
+            }
+        }
     }
 
     #[test]

@@ -161,7 +161,7 @@ impl SceneFile {
                 "particles.random.sweeps",
                 format!(
                     "`particles.random.sweeps` = {} for {} spheres: {:.1e} Monte Carlo moves, the placement alone \
-                     takes minutes",
+                     takes 20 min or more (0.3–2.6 µs per move)",
                     r.sweeps,
                     r.count,
                     r.count as f64 * r.sweeps as f64

@@ -43,7 +43,7 @@
 //! with it; to the temporary folder, removed after). `--save-start FILE`
 //! keeps that checkpoint in FILE; `--start FILE` starts
 //! from such a file instead of placing the spheres again (the 10⁶-sphere
-//! placement takes most of an hour); the peak is then reset after the
+//! placement takes ≈ 22 min); the peak is then reset after the
 //! build, so it leaves out the build's transients. Then it takes a
 //! checkpoint, drops that simulation and rebuilds two from the checkpoint
 //! (`Simulation::restore`, as `dryfilm resume` does), one with 1 thread and

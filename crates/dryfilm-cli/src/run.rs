@@ -216,6 +216,43 @@ struct Progress {
     n: usize,
 }
 
+/// The placement's progress report for `mode`: a bar on a terminal
+/// (`Auto`), a line at each tenth of the sweeps otherwise, nothing when
+/// `Quiet`.
+fn placement_progress(mode: ProgressMode) -> impl FnMut(usize, usize) {
+    let start = Instant::now();
+    let bar = (mode == ProgressMode::Auto && std::io::stderr().is_terminal()).then(|| {
+        let b = ProgressBar::no_length();
+        b.set_style(
+            ProgressStyle::with_template("placement {bar:20} {pos}/{len} sweeps ETA {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let mut tenths = 0;
+    move |done, sweeps| {
+        if let Some(b) = &bar {
+            b.set_length(sweeps as u64);
+            b.set_position(done as u64);
+            if done == sweeps {
+                b.finish_and_clear();
+            }
+        } else if mode != ProgressMode::Quiet && 10 * done >= (tenths + 1) * sweeps {
+            tenths = 10 * done / sweeps;
+            let secs = start.elapsed().as_secs_f64();
+            if done == sweeps {
+                eprintln!("placement: {sweeps} sweeps in {}", crate::check::duration(secs));
+            } else {
+                eprintln!(
+                    "placement: sweep {done}/{sweeps}, {} so far, about {} to go",
+                    crate::check::duration(secs),
+                    crate::check::duration(secs * (sweeps - done) as f64 / done as f64)
+                );
+            }
+        }
+    }
+}
+
 impl Progress {
     fn new(mode: ProgressMode, start_step: u64, end_step: Option<u64>, n: usize) -> Self {
         let tty = std::io::stderr().is_terminal();
@@ -444,7 +481,8 @@ pub fn execute(scene: &SceneFile, rd: &RunDir, plan: Plan, mode: ProgressMode) -
             }
             let sim = match report.sim {
                 Some(s) => s,
-                None => scenes::build(scene).map_err(CliError::invalid)?,
+                // `check` left the placement to us: it takes a while, so say how far it is
+                None => scenes::build_with_progress(scene, placement_progress(mode)).map_err(CliError::invalid)?,
             };
             // Whatever run the folder holds goes (a run of this scene that never reached a
             // checkpoint, or another one replaced with --force): the plan says so.

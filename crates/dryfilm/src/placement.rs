@@ -67,6 +67,18 @@ impl FilmPacking {
 
     /// Centres of the placed spheres \[m\], in the order of `radii`.
     pub fn positions(&self, domain: &Domain) -> Result<Vec<Vec3>> {
+        self.positions_with_progress(domain, |_, _| {})
+    }
+
+    /// As [`positions`](Self::positions) (the same centres), calling
+    /// `progress(done, sweeps)` after each Monte Carlo sweep: a placement
+    /// of 10⁵–10⁶ spheres takes minutes (docs/performance.md, "The
+    /// placement").
+    pub fn positions_with_progress(
+        &self,
+        domain: &Domain,
+        mut progress: impl FnMut(usize, usize),
+    ) -> Result<Vec<Vec3>> {
         check_positive("film thickness [m]", self.thickness)?;
         check_non_negative("clearance [m]", self.clearance)?;
         for &r in &self.radii {
@@ -137,13 +149,24 @@ impl FilmPacking {
         }
         let sites: Vec<Vec3> = (0..n).map(|k| lattice.site(at(&swapped, k))).collect();
         let mut mc = HardSphereMc::new(domain, &self.radii, sites, self.clearance, self.thickness, s);
-        mc.run(&mut rng, self.sweeps);
+        mc.run(&mut rng, self.sweeps, &mut progress);
         Ok(mc.pos)
     }
 
     /// Places the spheres as solid spheres of `material`, species 0, at rest.
     pub fn place(&self, domain: &Domain, material: &Material) -> Result<Particles> {
-        let pos = self.positions(domain)?;
+        self.place_with_progress(domain, material, |_, _| {})
+    }
+
+    /// As [`place`](Self::place), calling `progress(done, sweeps)` after
+    /// each Monte Carlo sweep ([`positions_with_progress`](Self::positions_with_progress)).
+    pub fn place_with_progress(
+        &self,
+        domain: &Domain,
+        material: &Material,
+        progress: impl FnMut(usize, usize),
+    ) -> Result<Particles> {
+        let pos = self.positions_with_progress(domain, progress)?;
         let mut p = Particles::with_capacity(pos.len());
         for (x, &r) in pos.iter().zip(&self.radii) {
             p.push_sphere(*x, r, material, 0)?;
@@ -372,10 +395,10 @@ impl<'a> HardSphereMc<'a> {
         true
     }
 
-    fn run(&mut self, rng: &mut Xoshiro256PlusPlus, sweeps: usize) {
+    fn run(&mut self, rng: &mut Xoshiro256PlusPlus, sweeps: usize, progress: &mut impl FnMut(usize, usize)) {
         let n = self.pos.len();
         let mut step = 0.1 * self.cell;
-        for _ in 0..sweeps {
+        for sweep in 0..sweeps {
             let mut accepted = 0usize;
             for _ in 0..n {
                 let i = rng.gen_range(0..n);
@@ -399,6 +422,7 @@ impl<'a> HardSphereMc<'a> {
             // Keep the acceptance ratio near one half (step bounded by the cell size).
             let ratio = accepted as f64 / n as f64;
             step = (step * if ratio > 0.5 { 1.1 } else { 0.9 }).clamp(1e-6 * self.cell, 0.5 * self.cell);
+            progress(sweep + 1, sweeps);
         }
     }
 }
@@ -433,6 +457,16 @@ mod tests {
         // Same seed, same packing; another seed, another one.
         assert_eq!(pos, pack.positions(&d).unwrap());
         assert_ne!(pos, pack.clone().seed(4).positions(&d).unwrap());
+    }
+
+    #[test]
+    fn progress_is_reported_after_every_sweep_and_changes_nothing() {
+        let d = Domain::film(um(0.5), um(0.5)).unwrap();
+        let pack = FilmPacking::monodisperse(60, nm(25.0), nm(150.0)).seed(5).sweeps(7);
+        let mut calls = Vec::new();
+        let pos = pack.positions_with_progress(&d, |done, of| calls.push((done, of))).unwrap();
+        assert_eq!(calls, (1..=7).map(|k| (k, 7)).collect::<Vec<_>>());
+        assert_eq!(pos, pack.positions(&d).unwrap());
     }
 
     #[test]

@@ -352,6 +352,13 @@ pub fn integrator(scene: &SceneFile) -> Result<AnyIntegrator> {
 /// The initial spheres of `scene`: the random film packing of
 /// `[particles.random]` or the explicit `[[particles.sphere]]` list, at rest.
 pub fn particles(scene: &SceneFile) -> Result<Particles> {
+    particles_with_progress(scene, |_, _| {})
+}
+
+/// As [`particles`] (the same spheres), calling `progress(done, sweeps)`
+/// after each Monte Carlo sweep of a random placement
+/// ([`FilmPacking::place_with_progress`]); never called for an explicit list.
+pub fn particles_with_progress(scene: &SceneFile, progress: impl FnMut(usize, usize)) -> Result<Particles> {
     let domain = scene.domain()?;
     let material = scene.materials.sphere.to_material()?;
     if let Some(r) = &scene.particles.random {
@@ -359,7 +366,7 @@ pub fn particles(scene: &SceneFile) -> Result<Particles> {
             .seed(r.seed)
             .sweeps(r.sweeps)
             .clearance(nm(r.clearance_nm))
-            .place(&domain, &material)?;
+            .place_with_progress(&domain, &material, progress)?;
         if r.species == 0 {
             return Ok(placed);
         }
@@ -520,8 +527,14 @@ pub fn early_advisor_input(scene: &SceneFile) -> Result<AdvisorInput> {
 /// dt: a dt beyond a stability limit is an [`Error::TimeStep`], accuracy
 /// warnings land in [`Simulation::warnings`].
 pub fn build(scene: &SceneFile) -> Result<FilmSim> {
+    build_with_progress(scene, |_, _| {})
+}
+
+/// As [`build`] (the same simulation), reporting the placement's progress
+/// as [`particles_with_progress`] does.
+pub fn build_with_progress(scene: &SceneFile, progress: impl FnMut(usize, usize)) -> Result<FilmSim> {
     scene.validate()?;
-    let p = particles(scene)?;
+    let p = particles_with_progress(scene, progress)?;
     crate::validate::check_scene_particles(scene, &p).into_result()?;
     build_with(scene, p)
 }

@@ -227,10 +227,11 @@ pub struct Simulation<F: ForceSet, I: SphereIntegrator> {
     warnings: Vec<String>,
     recommended_dt: Option<f64>,
     many_grid: Option<CellGrid>,
-    /// The many-body laws' forces \[N\] and torques \[N m\] of the current
-    /// evaluation, added to `force` and `torque` after the pair and radial
-    /// sums (empty while no many-body law is active).
+    /// The many-body laws' forces \[N\] of the current evaluation, added to
+    /// `force` after the pair and radial sums (sized only once a many-body
+    /// law is active, and read only while one is).
     many_force: Vec<Vec3>,
+    /// The many-body laws' torques \[N m\], as `many_force`.
     many_torque: Vec<Vec3>,
 }
 

@@ -88,6 +88,15 @@ pub trait Lanes: Copy + Send + Sync + 'static {
             self.from_array([a[3], b[3], c[3], d[3]]),
         ]
     }
+    /// The 4 × 4 transpose of four vectors: lane l of the result k is lane
+    /// k of `v[l]`. Applied to the lanes of x, y, z and w it gives the four
+    /// records `[x_l, y_l, z_l, w_l]` (the scatter's inverse of
+    /// [`transpose4`](Self::transpose4)); it is its own inverse.
+    #[inline(always)]
+    fn transpose4v(self, v: [Self::F; 4]) -> [Self::F; 4] {
+        let [a, b, c, d] = v.map(|x| self.to_array(x));
+        std::array::from_fn(|l| self.from_array([a[l], b[l], c[l], d[l]]))
+    }
 }
 
 /// The portable backend: four scalar lanes (`[f64; 4]`), bit-identical to
@@ -405,6 +414,36 @@ mod tests {
             let v = exp(Scalar4, [x, -x, 0.5 * x, x * 1e-3]);
             let w = [exp_scalar(x), exp_scalar(-x), exp_scalar(0.5 * x), exp_scalar(x * 1e-3)];
             assert_eq!(v.map(f64::to_bits), w.map(f64::to_bits), "x = {x}");
+        }
+    }
+
+    /// `transpose4v` on every backend: lane l of result k is lane k of
+    /// input l, and a second transpose gives the input back (bit patterns,
+    /// NaN and −0 included).
+    #[test]
+    fn transpose4v_is_the_transpose_on_every_backend() {
+        use crate::simd::{dispatch, Backend, LanesOp};
+        struct T([[f64; LANES]; 4]);
+        impl LanesOp for T {
+            type Output = ([[f64; LANES]; 4], [[f64; LANES]; 4]);
+            fn run<S: Lanes>(self, s: S) -> Self::Output {
+                let v = self.0.map(|a| s.from_array(a));
+                let t = s.transpose4v(v);
+                (t.map(|x| s.to_array(x)), s.transpose4v(t).map(|x| s.to_array(x)))
+            }
+        }
+        let input: [[f64; LANES]; 4] = std::array::from_fn(|l| {
+            std::array::from_fn(|k| if (l, k) == (2, 1) { f64::NAN } else { -(l as f64) * 0.5 - k as f64 * 1e-300 })
+        });
+        let bits = |m: &[[f64; LANES]; 4]| m.map(|r| r.map(f64::to_bits));
+        for backend in [Backend::Auto, Backend::Portable] {
+            let (t, back) = dispatch(backend, T(input));
+            for k in 0..4 {
+                for l in 0..LANES {
+                    assert_eq!(t[k][l].to_bits(), input[l][k].to_bits(), "{backend:?}: result {k}, lane {l}");
+                }
+            }
+            assert_eq!(bits(&back), bits(&input), "{backend:?}");
         }
     }
 

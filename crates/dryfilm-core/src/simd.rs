@@ -212,5 +212,22 @@ mod avx2 {
                 cast(av._mm256_permute2f128_pd::<0x31>(t1, t3)),
             ]
         }
+        /// Four unpacks and four lane permutes (the shuffles of
+        /// `transpose4`, without its loads).
+        #[inline(always)]
+        fn transpose4v(self, v: [f64x4; 4]) -> [f64x4; 4] {
+            let av = self.0.avx;
+            let [a0, a1, a2, a3] = v.map(cast::<f64x4, __m256d>);
+            let t0 = av._mm256_unpacklo_pd(a0, a1);
+            let t1 = av._mm256_unpackhi_pd(a0, a1);
+            let t2 = av._mm256_unpacklo_pd(a2, a3);
+            let t3 = av._mm256_unpackhi_pd(a2, a3);
+            [
+                cast(av._mm256_permute2f128_pd::<0x20>(t0, t2)),
+                cast(av._mm256_permute2f128_pd::<0x20>(t1, t3)),
+                cast(av._mm256_permute2f128_pd::<0x31>(t0, t2)),
+                cast(av._mm256_permute2f128_pd::<0x31>(t1, t3)),
+            ]
+        }
     }
 }

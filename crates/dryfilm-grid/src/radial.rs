@@ -73,8 +73,10 @@ pub struct RadialList {
     row_start: Vec<u32>,
     /// Partner of each slot (i itself for a padding slot).
     js: Vec<u32>,
-    /// The radial force of each sphere, accumulated before it is added out \[N\].
-    acc: Vec<Vec3>,
+    /// The radial force of each sphere, accumulated before it is added out,
+    /// as padded records `[x, y, z, 0]` \[N\] (one vector add per partner in
+    /// the kernel's scatter).
+    acc: Vec<[f64; 4]>,
     /// Per chunk: terms for spheres of later chunks, bucketed by target chunk.
     cross: Vec<Vec<Vec<(u32, Vec3)>>>,
     /// Number of accumulated forces [`add_to`](Self::add_to) will add (0: none).
@@ -389,7 +391,7 @@ impl RadialList {
         let reach = 2.0 * particles.max_radius() + cutoff.max(0.0) + 2.0 * self.skin;
         let geo = Geometry::new(domain, mono, reach);
         self.acc.clear();
-        self.acc.resize(n, Vec3::ZERO);
+        self.acc.resize(n, [0.0; 4]);
         let chunks = self.chunk_bounds(parallel);
         let nchunks = chunks.len() - 1;
         if self.cross.len() < nchunks {
@@ -408,7 +410,10 @@ impl RadialList {
         for d in 1..nchunks {
             for src in cross[..d].iter().rev() {
                 for &(q, f) in &src[d] {
-                    self.acc[q as usize] += f;
+                    let a = &mut self.acc[q as usize];
+                    a[0] += f.x;
+                    a[1] += f.y;
+                    a[2] += f.z;
                 }
             }
         }
@@ -422,7 +427,7 @@ impl RadialList {
     pub fn add_to(&mut self, force: &mut [Vec3]) {
         let n = self.pending.min(force.len());
         for (f, a) in force[..n].iter_mut().zip(&self.acc[..n]) {
-            *f += *a;
+            *f += Vec3::new(a[0], a[1], a[2]);
         }
         self.pending = 0;
     }
@@ -515,7 +520,7 @@ fn run_rows<R: RadialForce>(
     law: &R,
     view: &View<'_>,
     geo: &Geometry,
-    acc: &mut [Vec3],
+    acc: &mut [[f64; 4]],
     cross: &mut [Vec<Vec<(u32, Vec3)>>],
 ) {
     // chunks c0..c1 with their accumulators (rows chunks[c0]..chunks[c1])
@@ -525,7 +530,7 @@ fn run_rows<R: RadialForce>(
         view: &View<'_>,
         geo: &Geometry,
         c0: usize,
-        acc: &mut [Vec3],
+        acc: &mut [[f64; 4]],
         cross: &mut [Vec<Vec<(u32, Vec3)>>],
     ) {
         let nc = cross.len();
@@ -550,7 +555,7 @@ struct RowsOp<'a, 'b, R> {
     view: &'a View<'b>,
     geo: &'a Geometry,
     rows: (usize, usize),
-    acc: &'a mut [Vec3],
+    acc: &'a mut [[f64; 4]],
     cross: &'a mut Vec<Vec<(u32, Vec3)>>,
 }
 
@@ -579,7 +584,7 @@ fn rows<S: Lanes, R: RadialForce, const PZ: bool, const MONO: bool>(s: S, op: Ro
         } else {
             row::<S, R, PZ, MONO, true>(s, law, view, geo, i, (r0, r1), acc, cross)
         };
-        acc[i - r0] = out;
+        acc[i - r0] = [out.x, out.y, out.z, 0.0];
     }
 }
 
@@ -595,7 +600,7 @@ fn row<S: Lanes, R: RadialForce, const PZ: bool, const MONO: bool, const WRAP: b
     geo: &Geometry,
     i: usize,
     (r0, r1): (usize, usize),
-    acc: &mut [Vec3],
+    acc: &mut [[f64; 4]],
     cross: &mut [Vec<(u32, Vec3)>],
 ) -> Vec3 {
     let zero = s.splat(0.0);
@@ -635,16 +640,19 @@ fn row<S: Lanes, R: RadialForce, const PZ: bool, const MONO: bool, const WRAP: b
         ax = s.sub(ax, fx);
         ay = s.sub(ay, fy);
         az = s.sub(az, fz);
-        let (tx, ty, tz) = (s.to_array(fx), s.to_array(fy), s.to_array(fz));
+        // the lanes as records [fx, fy, fz, 0]: one vector add per partner
+        // (the same IEEE adds, component by component, as three scalar ones)
+        let t = s.transpose4v([fx, fy, fz, zero]);
         for l in 0..LANES {
             let jl = j[l] as usize;
-            let t = Vec3::new(tx[l], ty[l], tz[l]);
             if jl < r1 {
                 // this chunk's sphere (or i itself, a masked zero overwritten below)
-                acc[jl - r0] += t;
+                let a = &mut acc[jl - r0];
+                *a = s.to_array(s.add(s.from_array(*a), t[l]));
             } else if jl < view.n {
                 let c = view.chunks.partition_point(|&b| b <= jl) - 1;
-                cross[c].push((jl as u32, t));
+                let t = s.to_array(t[l]);
+                cross[c].push((jl as u32, Vec3::new(t[0], t[1], t[2])));
             }
         }
     }

@@ -13,10 +13,13 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-/// Memory a run needs per sphere \[bytes\]: measured peak RSS of
-/// `dryfilm run` on the paper bilayer in boxes of 1.35 to 5.4 µm (1683 to
-/// 26 928 spheres): 0.9–1.6 kB per sphere above a 12 MB base; the larger figure.
-pub const BYTES_PER_SPHERE: f64 = 1600.0;
+/// Memory a run needs per sphere \[bytes\]: the largest measured peak RSS
+/// per sphere, rounded up: `dryfilm run` on the paper bilayer in boxes of
+/// 1.35 to 5.4 µm (1683 to 26 928 spheres) took 0.9–1.6 kB per sphere above
+/// a 12 MB base, and the late monolayer film of the scaling harness 1 724 B
+/// at 10⁵ spheres and 1 682 B at 10⁶ (docs/performance.md, "Scaling from
+/// 841 to 10⁶ spheres").
+pub const BYTES_PER_SPHERE: f64 = 1750.0;
 /// The process's memory besides the spheres \[bytes\].
 pub const BASE_BYTES: f64 = 16.0 * 1048576.0;
 /// Size of a snapshot picture \[bytes\] (PNG of a 480-pixel-wide panel; typical).

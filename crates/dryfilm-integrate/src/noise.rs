@@ -190,7 +190,7 @@ pub fn gaussian3(seed: u64, id: ParticleId, step: u64, stream: u32) -> Vec3 {
 }
 
 /// [`gaussian3`] from a [`seed_key`] (the same numbers).
-#[inline]
+#[inline(always)]
 #[must_use]
 pub fn gaussian3_keyed(seed_key: u64, id: ParticleId, step: u64, stream: u32) -> Vec3 {
     let mut rng = CounterStream { key: key_from_seed_key(seed_key, id, step, stream), j: 0 };

@@ -183,21 +183,25 @@ impl<'a, H: History> SlotsMut<'a, H> {
     pub fn with<R>(&mut self, item: usize, owner: usize, f: impl FnOnce(&mut H) -> (bool, R)) -> R {
         let slot = &mut self.slots[item - self.item0];
         let block = &mut self.blocks[owner / SLOT_BLOCK - self.block0];
-        if *slot == NO_SLOT {
-            let mut h = H::default();
-            let (keep, r) = f(&mut h);
-            if keep && h != H::default() {
-                *slot = block.insert(h);
+        // one call site of `f`, so that the compiler inlines it (with two,
+        // one per branch, it keeps the law out of line and spills around it)
+        let mut fresh: Option<H> = None;
+        let h = if *slot == NO_SLOT { fresh.insert(H::default()) } else { &mut block.items[*slot as usize] };
+        let (keep, r) = f(h);
+        match fresh {
+            Some(h) => {
+                if keep && h != H::default() {
+                    *slot = block.insert(h);
+                }
             }
-            r
-        } else {
-            let (keep, r) = f(&mut block.items[*slot as usize]);
-            if !keep {
-                block.remove(*slot);
-                *slot = NO_SLOT;
+            None => {
+                if !keep {
+                    block.remove(*slot);
+                    *slot = NO_SLOT;
+                }
             }
-            r
         }
+        r
     }
 
     /// Frees the slot of `item` (owned by `owner`), if any: its history is

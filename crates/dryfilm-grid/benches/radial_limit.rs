@@ -218,7 +218,9 @@ impl LanesOp for Limit<'_> {
 
 /// Lane operations counted by [`Counting`]: adds and subtracts, multiplies,
 /// divisions, square roots, and everything else (compares, selects,
-/// min/max, masks, table look-ups, exponent bits, array moves).
+/// min/max, masks, table look-ups, exponent bits, array moves). Not
+/// counted: `splat` (broadcasts of the constants and of sphere i's
+/// coordinates, once per row) and `any`.
 static OPS: [AtomicU64; 5] = [const { AtomicU64::new(0) }; 5];
 const ADD: usize = 0;
 const MUL: usize = 1;
